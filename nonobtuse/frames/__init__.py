@@ -1,0 +1,21 @@
+"""The algorithm as a stream of events (see :mod:`nonobtuse.frames.events`)."""
+
+from .events import (
+    DiskPlaced,
+    Event,
+    ListRecorder,
+    NullRecorder,
+    RegionClassified,
+    RegionTriangulated,
+    StageStarted,
+)
+
+__all__ = [
+    "DiskPlaced",
+    "Event",
+    "ListRecorder",
+    "NullRecorder",
+    "RegionClassified",
+    "RegionTriangulated",
+    "StageStarted",
+]

@@ -1,0 +1,78 @@
+"""Events emitted by the stages, and recorders that receive them.
+
+Each stage takes an optional ``recorder``; when it is None (the default) the
+stages skip building events altogether, so recording costs nothing.  A
+recorder is anything with an ``emit(event)`` method.  Events are small frozen
+dataclasses in algorithm order, enough to rebuild every intermediate state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class Event:
+    """Base class of all events."""
+
+
+@dataclass(frozen=True)
+class StageStarted(Event):
+    """A stage begins: 'corners', 'holes', 'subdivision', 'triangulation'."""
+
+    stage: str
+
+
+@dataclass(frozen=True)
+class DiskPlaced(Event):
+    """A disk was added to the packing.
+
+    ``kind`` is 'corner', 'reflex', 'point', 'bridge', 'split' or 'centring';
+    ``touches`` names what it is tangent to (side descriptions), ``pieces`` how
+    many regions it split its region into (splits only).
+    """
+
+    index: int
+    kind: str
+    disk: tuple[float, float, float]
+    touches: tuple[str, ...] = ()
+    pieces: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
+class RegionClassified(Event):
+    """A remainder region reached its final form and the lemma that applies to it."""
+
+    region: int
+    case: str
+    n_sides: int
+
+
+@dataclass(frozen=True)
+class RegionTriangulated(Event):
+    """Triangles emitted for a region, with the construction that made them."""
+
+    region: int
+    construction: str
+    triangles: tuple[tuple[int, int, int], ...] = field(repr=False)
+    new_points: tuple[tuple[float, float], ...] = field(repr=False, default=())
+
+
+class NullRecorder:
+    """Records nothing."""
+
+    def emit(self, event: Event) -> None:  # pragma: no cover - trivial
+        pass
+
+
+class ListRecorder:
+    """Keeps every event in a list, in order."""
+
+    def __init__(self):
+        self.events: list[Event] = []
+
+    def emit(self, event: Event) -> None:
+        self.events.append(event)
+
+    def __len__(self):
+        return len(self.events)

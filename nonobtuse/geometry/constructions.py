@@ -1,0 +1,163 @@
+"""Constructions: disks tangent to sides, tangency points, poles and radical centres.
+
+A *side* of an arc polygon is either a straight piece of an edge of P (a line
+with a unit normal pointing into the region) or an arc of a packed disk (the
+region lies outside the disk).  Every construction here returns float64
+coordinates polished by Newton steps to (close to) full precision: the
+residual of each claimed tangency is a few ulps of the region's size.
+
+The construction of a disk tangent to three sides is the Apollonius problem;
+we solve it by Newton's method from an approximate centre (a vertex of the
+sampled Voronoi diagram), which selects the solution that lies on the region's
+side of each side (paper Section 3, Fig. 3: such a disk is centred at a vertex
+of the generalised Voronoi diagram).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+LINE = 0
+CIRCLE = 1
+
+
+def tangency_residuals(centre, radius, kinds, a, b):
+    """Residuals of the tangency equations of a disk with several sides.
+
+    For a line side ``a`` is a point on the line and ``b`` its unit normal
+    pointing into the region: residual ``(x - a).b - r``.  For a circle side
+    ``a`` is the centre and ``b[0]`` the radius: residual ``|x - a| - rho - r``.
+    """
+    x = np.asarray(centre, dtype=float)
+    res = np.empty(len(kinds))
+    for k, (kind, ai, bi) in enumerate(zip(kinds, a, b, strict=True)):
+        if kind == LINE:
+            res[k] = (x[0] - ai[0]) * bi[0] + (x[1] - ai[1]) * bi[1] - radius
+        else:
+            res[k] = math.hypot(x[0] - ai[0], x[1] - ai[1]) - bi[0] - radius
+    return res
+
+
+def apollonius(kinds, a, b, guess, *, max_iter=60):
+    """Disk tangent to three sides (lines or circles), by Newton from ``guess``.
+
+    Parameters
+    ----------
+    kinds : sequence of 3 ints (LINE or CIRCLE)
+    a, b : sequences of 3 pairs, as in :func:`tangency_residuals`.
+    guess : (x, y, r) approximate solution.
+
+    Returns
+    -------
+    (x, y, r) or None when Newton does not converge to a disk of positive
+    radius.  The solution found is the one near ``guess``; on each line it lies
+    on the normal's side and outside each circle, as the region requires.
+    """
+    x, y, r = (float(v) for v in guess)
+    scale = max(abs(r), 1e-300)
+    for _ in range(max_iter):
+        f = np.empty(3)
+        jac = np.empty((3, 3))
+        for k in range(3):
+            ak, bk = a[k], b[k]
+            if kinds[k] == LINE:
+                f[k] = (x - ak[0]) * bk[0] + (y - ak[1]) * bk[1] - r
+                jac[k] = (bk[0], bk[1], -1.0)
+            else:
+                dx, dy = x - ak[0], y - ak[1]
+                d = math.hypot(dx, dy)
+                if d == 0.0:
+                    return None
+                f[k] = d - bk[0] - r
+                jac[k] = (dx / d, dy / d, -1.0)
+        try:
+            step = np.linalg.solve(jac, f)
+        except np.linalg.LinAlgError:
+            return None
+        if not np.all(np.isfinite(step)):
+            return None
+        x -= step[0]
+        y -= step[1]
+        r -= step[2]
+        scale = max(abs(r), 1e-300)
+        if abs(step[0]) + abs(step[1]) + abs(step[2]) <= 4e-16 * (abs(x) + abs(y) + scale):
+            break
+    else:
+        # Newton stalls only in rounding noise near a double root; accept it if
+        # the residual is tiny, otherwise report failure.
+        pass
+    if not (r > 0.0 and math.isfinite(x) and math.isfinite(y)):
+        return None
+    res = tangency_residuals((x, y), r, kinds, a, b)
+    if np.max(np.abs(res)) > 1e-10 * (r + 1e-300):
+        return None
+    return x, y, r
+
+
+def foot_on_line(p, a, n):
+    """Orthogonal projection of ``p`` on the line through ``a`` with unit normal ``n``."""
+    s = (p[0] - a[0]) * n[0] + (p[1] - a[1]) * n[1]
+    return (p[0] - s * n[0], p[1] - s * n[1])
+
+
+def point_towards(o, rho, x):
+    """The point of the circle (o, rho) on the segment towards ``x``."""
+    dx, dy = x[0] - o[0], x[1] - o[1]
+    d = math.hypot(dx, dy)
+    return (o[0] + rho * dx / d, o[1] + rho * dy / d)
+
+
+def tangency_point_circles(o1, r1, o2, r2):
+    """Tangency point of two externally tangent circles, on the line of centres.
+
+    Weighted by the radii so that the point is accurate for very different
+    radii (a tiny disk next to a huge one).
+    """
+    s = r1 / (r1 + r2)
+    return (o1[0] + s * (o2[0] - o1[0]), o1[1] + s * (o2[1] - o1[1]))
+
+
+def pole(o, rho, t1, t2):
+    """Intersection of the tangents of circle (o, rho) at t1 and t2.
+
+    This is the radical centre of the circle and the two circles tangent to it
+    at t1 and t2 (the tangent at a tangency point is their radical axis).
+    Returns None when the tangents are (nearly) parallel.
+    """
+    u1 = ((t1[0] - o[0]) / rho, (t1[1] - o[1]) / rho)
+    u2 = ((t2[0] - o[0]) / rho, (t2[1] - o[1]) / rho)
+    d = 1.0 + u1[0] * u2[0] + u1[1] * u2[1]
+    if d <= 1e-12:
+        return None
+    return (o[0] + rho * (u1[0] + u2[0]) / d, o[1] + rho * (u1[1] + u2[1]) / d)
+
+
+def radical_foot(o1, r1, o2, r2):
+    """Where the radical axis of two circles crosses their line of centres."""
+    dx, dy = o2[0] - o1[0], o2[1] - o1[1]
+    d2 = dx * dx + dy * dy
+    s = 0.5 * (1.0 + (r1 * r1 - r2 * r2) / d2)
+    return (o1[0] + s * dx, o1[1] + s * dy)
+
+
+def circumcentre(a, b, c):
+    """Centre of the circle through three points (None if collinear)."""
+    bx, by = b[0] - a[0], b[1] - a[1]
+    cx, cy = c[0] - a[0], c[1] - a[1]
+    d = 2.0 * (bx * cy - by * cx)
+    if d == 0.0:
+        return None
+    b2 = bx * bx + by * by
+    c2 = cx * cx + cy * cy
+    return (a[0] + (cy * b2 - by * c2) / d, a[1] + (bx * c2 - cx * b2) / d)
+
+
+def incentre(a, b, c):
+    """Centre of the inscribed circle of triangle abc."""
+    la = math.dist(b, c)
+    lb = math.dist(a, c)
+    lc = math.dist(a, b)
+    s = la + lb + lc
+    return ((la * a[0] + lb * b[0] + lc * c[0]) / s, (la * a[1] + lb * b[1] + lc * c[1]) / s)

@@ -1,0 +1,170 @@
+"""Arc polygons: the remainder regions of the disk packing (paper Section 3).
+
+An arc polygon is a cyclic list of :class:`Side` objects, traversed with the
+region on the left.  A side is a straight piece of an edge of P or an arc of a
+packed disk; the region lies outside every disk, so arcs are traversed
+clockwise around their disk.  Consecutive sides meet at a tangency point (the
+region has a zero angle there), except at the corners of P inside corner
+regions.
+
+The vectorised helpers here (side arrays, distances, samples) are what the
+stage 1 searches are built on; they cost O(m) numpy work for m sides.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True, slots=True)
+class Side:
+    """One side of an arc polygon.
+
+    Attributes
+    ----------
+    disk : index of the disk whose arc this is, or None for a straight side.
+    edge : index of P's edge a straight side lies on (-1 for arcs).
+    start, end : the polygon's vertices at the two ends, in traversal order.
+    sweep : for an arc, the clockwise angle from ``start`` to ``end`` around
+        the disk centre, in (0, 2 pi]; a full circle has start == end.
+    """
+
+    disk: int | None
+    edge: int
+    start: tuple[float, float]
+    end: tuple[float, float]
+    sweep: float = 0.0
+
+    @property
+    def is_arc(self) -> bool:
+        return self.disk is not None
+
+
+def cw_angle(o, p, q):
+    """Clockwise angle in [0, 2 pi) from the direction o->p to the direction o->q."""
+    a = math.atan2(p[1] - o[1], p[0] - o[0])
+    b = math.atan2(q[1] - o[1], q[0] - o[0])
+    d = (a - b) % TWO_PI
+    return d
+
+
+class SideArrays:
+    """Column arrays of a list of sides, for vectorised queries.
+
+    ``is_arc`` (m,), ``start``/``end`` (m, 2), ``centre`` (m, 2) and ``radius``
+    (m,) of arcs, ``normal`` (m, 2) inward unit normal of straight sides,
+    ``angle0`` (m,) start angle of arcs, ``sweep`` (m,).
+    """
+
+    __slots__ = ("is_arc", "start", "end", "centre", "radius", "normal", "angle0", "sweep", "obj")
+
+    def __init__(self, sides, disks, edge_normals):
+        m = len(sides)
+        self.is_arc = np.fromiter((s.disk is not None for s in sides), bool, m)
+        self.start = np.array([s.start for s in sides], dtype=float).reshape(m, 2)
+        self.end = np.array([s.end for s in sides], dtype=float).reshape(m, 2)
+        self.sweep = np.fromiter((s.sweep for s in sides), float, m)
+        dk = np.fromiter((s.disk if s.disk is not None else -1 for s in sides), np.int64, m)
+        ek = np.fromiter((s.edge for s in sides), np.int64, m)
+        self.obj = np.where(self.is_arc, dk, -1 - ek)
+        self.centre = np.zeros((m, 2))
+        self.radius = np.zeros(m)
+        self.normal = np.zeros((m, 2))
+        if self.is_arc.any():
+            d = disks[dk[self.is_arc]]
+            self.centre[self.is_arc] = d[:, :2]
+            self.radius[self.is_arc] = d[:, 2]
+        if (~self.is_arc).any():
+            self.normal[~self.is_arc] = edge_normals[ek[~self.is_arc]]
+        rel = self.start - self.centre
+        self.angle0 = np.where(self.is_arc, np.arctan2(rel[:, 1], rel[:, 0]), 0.0)
+
+    def __len__(self):
+        return len(self.is_arc)
+
+    def lengths(self):
+        seg = np.hypot(*(self.end - self.start).T)
+        return np.where(self.is_arc, self.radius * self.sweep, seg)
+
+    def in_arc(self, idx, points, slack=0.0):
+        """Whether each point's direction from the arc centre lies within the arc."""
+        c = self.centre[idx]
+        ang = np.arctan2(points[:, 1] - c[:, 1], points[:, 0] - c[:, 0])
+        off = (self.angle0[idx] - ang) % TWO_PI
+        sw = self.sweep[idx]
+        return (off <= sw + slack) | (off >= TWO_PI - slack)
+
+    def distances(self, x):
+        """Distance from point ``x`` to every side (as a curve; negative inside an arc's disk)."""
+        x = np.asarray(x, dtype=float)
+        out = np.empty(len(self))
+        seg = ~self.is_arc
+        if seg.any():
+            a = self.start[seg]
+            ab = self.end[seg] - a
+            ax = x - a
+            t = np.clip(np.einsum("ij,ij->i", ax, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300), 0, 1)
+            out[seg] = np.hypot(*(ax - t[:, None] * ab).T)
+        arc = self.is_arc
+        if arc.any():
+            idx = np.nonzero(arc)[0]
+            c = self.centre[idx]
+            d = np.hypot(x[0] - c[:, 0], x[1] - c[:, 1])
+            inside = self.in_arc(idx, np.broadcast_to(x, (len(idx), 2)))
+            ends = np.minimum(
+                np.hypot(*(x - self.start[idx]).T), np.hypot(*(x - self.end[idx]).T)
+            )
+            out[idx] = np.where(inside, d - self.radius[idx], ends)
+        return out
+
+    def point_at(self, idx, frac):
+        """Points at fractions ``frac`` along sides ``idx`` (by length)."""
+        idx = np.asarray(idx)
+        frac = np.asarray(frac, dtype=float)
+        pts = self.start[idx] + frac[:, None] * (self.end[idx] - self.start[idx])
+        arc = self.is_arc[idx]
+        if arc.any():
+            j = idx[arc]
+            ang = self.angle0[j] - frac[arc] * self.sweep[j]
+            pts[arc] = self.centre[j] + self.radius[j][:, None] * np.column_stack(
+                (np.cos(ang), np.sin(ang))
+            )
+        return pts
+
+
+def split_side(side: Side, t, centre=None):
+    """Cut a side at a point ``t`` on it; returns the pieces before and after."""
+    t = (float(t[0]), float(t[1]))
+    if side.disk is None:
+        return (Side(None, side.edge, side.start, t), Side(None, side.edge, t, side.end))
+    a = cw_angle(centre, side.start, t)
+    if a > side.sweep:  # t a hair before start: rounding
+        a = 0.0 if a > 0.5 * (side.sweep + TWO_PI) else side.sweep
+    return (
+        Side(side.disk, -1, side.start, t, a),
+        Side(side.disk, -1, t, side.end, side.sweep - a),
+    )
+
+
+def arc_polygon_area(sides, disks):
+    """Area enclosed by an arc polygon (Green's theorem on segments and arcs)."""
+    total = 0.0
+    for s in sides:
+        if s.disk is None:
+            total += s.start[0] * s.end[1] - s.end[0] * s.start[1]
+        else:
+            ox, oy, r = disks[s.disk]
+            a0 = math.atan2(s.start[1] - oy, s.start[0] - ox)
+            a1 = a0 - s.sweep
+            # integral of x dy - y dx along the circle from a0 to a1 (clockwise)
+            total += (
+                ox * (r * math.sin(a1) - r * math.sin(a0))
+                - oy * (r * math.cos(a1) - r * math.cos(a0))
+                + r * r * (a1 - a0)
+            )
+    return 0.5 * total

@@ -1,0 +1,247 @@
+"""Stage 1a: disks at the corners of P and at point holes (paper Section 3, Fig. 2).
+
+At each convex vertex one disk tangent to both edges; at each reflex vertex two
+disks of equal radius, tangent to the edges and to the angle bisector (so they
+touch each other on the bisector); at a vertex with a 180-degree angle one disk
+tangent to the edge line at the vertex itself, which makes the vertex a
+tangency point of the packing; a disk centred on each point hole.
+
+Every corner disk belongs to a one-parameter family ``centre = v + r * a``
+(a homothety from the vertex v), so "as large as safely possible" is decided
+per vertex by a first-hit computation: the radius at which the growing disk
+first touches a non-incident edge, vertex or point hole.  We take a fixed
+fraction of that radius (room for the disks at the feature it hit) capped so
+that tangency points stay within the nearer half of each incident edge, then
+shrink pairs that still overlap.  Shrinking a corner disk moves it into the
+corner region it already covers, so it never creates a new conflict: one pass
+suffices.  Candidate features come from a shapely STRtree query, so the cost is
+near-linear in n.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+import shapely
+
+#: fraction of the first-hit radius used for corner disks
+HIT_FRACTION = 0.5
+#: tangency points stay within this fraction of each incident edge
+EDGE_FRACTION = 0.45
+#: fraction of the clearance used for point-hole disks
+POINT_FRACTION = 0.5
+
+CONVEX, REFLEX, STRAIGHT = 0, 1, 2
+
+
+def _exact_turn_sign(p, q, r):
+    """Exact sign of the cross product (q - p) x (r - q)."""
+    px, py = Fraction(p[0]), Fraction(p[1])
+    qx, qy = Fraction(q[0]), Fraction(q[1])
+    rx, ry = Fraction(r[0]), Fraction(r[1])
+    v = (qx - px) * (ry - qy) - (qy - py) * (rx - qx)
+    return (v > 0) - (v < 0)
+
+
+class CornerFamilies:
+    """Vectorised description of the corner disks of every vertex.
+
+    For vertex i: ``kind[i]`` (CONVEX, REFLEX, STRAIGHT); ``a1[i]``, ``a2[i]``
+    centre offsets per unit radius (a2 only for REFLEX); ``g_in[i]``,
+    ``g_out[i]`` tangency offsets on the incoming / outgoing edge per unit
+    radius; ``g_mid[i]`` the tangency of the reflex pair on the bisector.
+    """
+
+    def __init__(self, verts, prev, nxt):
+        d_in = verts - prev
+        d_out = nxt - verts
+        self.len_in = np.hypot(*d_in.T)
+        self.len_out = np.hypot(*d_out.T)
+        d_in = d_in / self.len_in[:, None]
+        d_out = d_out / self.len_out[:, None]
+        n_in = np.column_stack((-d_in[:, 1], d_in[:, 0]))
+        n_out = np.column_stack((-d_out[:, 1], d_out[:, 0]))
+        cross = d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0]
+        dot = np.einsum("ij,ij->i", d_in, d_out)
+        sign = np.sign(cross).astype(int)
+        # decide near-collinear corners exactly: a 180-degree corner is special
+        unsure = np.nonzero(np.abs(cross) < 1e-9)[0]
+        for i in unsure:
+            sign[i] = _exact_turn_sign(prev[i], verts[i], nxt[i])
+        turn = np.arctan2(cross, dot)
+        theta = math.pi - turn  # interior angle
+        self.theta = theta
+        kind = np.where(sign > 0, CONVEX, np.where(sign < 0, REFLEX, STRAIGHT))
+        # a 360-degree spike cannot occur in a valid region
+        self.kind = kind
+        b = n_in + n_out
+        b /= np.hypot(*b.T)[:, None]
+        n = len(verts)
+        self.a1 = np.zeros((n, 2))
+        self.a2 = np.zeros((n, 2))
+        self.g_in = np.zeros((n, 2))
+        self.g_out = np.zeros((n, 2))
+        self.g_mid = np.zeros((n, 2))
+        cv = kind == CONVEX
+        h = 0.5 * theta[cv]
+        self.a1[cv] = b[cv] / np.sin(h)[:, None]
+        self.g_in[cv] = -d_in[cv] / np.tan(h)[:, None]
+        self.g_out[cv] = d_out[cv] / np.tan(h)[:, None]
+        rf = kind == REFLEX
+        q = 0.25 * theta[rf]
+        w1 = -d_in[rf] + b[rf]
+        w1 /= np.hypot(*w1.T)[:, None]
+        w2 = b[rf] + d_out[rf]
+        w2 /= np.hypot(*w2.T)[:, None]
+        self.a1[rf] = w1 / np.sin(q)[:, None]
+        self.a2[rf] = w2 / np.sin(q)[:, None]
+        self.g_in[rf] = -d_in[rf] / np.tan(q)[:, None]
+        self.g_out[rf] = d_out[rf] / np.tan(q)[:, None]
+        self.g_mid[rf] = b[rf] / np.tan(q)[:, None]
+        st = kind == STRAIGHT
+        self.a1[st] = n_in[st]
+
+    def radius_cap(self):
+        """Largest radius keeping tangency points in the nearer part of each edge."""
+        gi = np.hypot(*self.g_in.T)
+        go = np.hypot(*self.g_out.T)
+        with np.errstate(divide="ignore"):
+            cap = np.minimum(
+                np.where(gi > 0, EDGE_FRACTION * self.len_in / gi, np.inf),
+                np.where(go > 0, EDGE_FRACTION * self.len_out / go, np.inf),
+            )
+        straight = self.kind == STRAIGHT
+        cap[straight] = EDGE_FRACTION * np.minimum(self.len_in, self.len_out)[straight]
+        return cap
+
+
+def first_hit_segments(v, a, q0, q1):
+    """Radius at which the disk (v + r a, r) first touches segment q0q1 (vectorised).
+
+    Returns inf where it never does.
+    """
+    e = q1 - q0
+    le = np.hypot(*e.T)
+    u = np.column_stack((-e[:, 1], e[:, 0])) / le[:, None]
+    s0 = np.einsum("ij,ij->i", v - q0, u)
+    k = np.einsum("ij,ij->i", a, u)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r_pos = np.where((s0 > 0) & (k < 1), s0 / (1 - k), np.inf)
+        r_neg = np.where((s0 < 0) & (k > -1), -s0 / (1 + k), np.inf)
+    r_line = np.minimum(r_pos, r_neg)
+    c = v + np.where(np.isfinite(r_line), r_line, 0.0)[:, None] * a
+    t = np.einsum("ij,ij->i", c - q0, e) / (le * le)
+    r_line = np.where((t >= 0) & (t <= 1), r_line, np.inf)
+    return np.minimum(r_line, np.minimum(first_hit_points(v, a, q0), first_hit_points(v, a, q1)))
+
+
+def first_hit_points(v, a, q):
+    """Radius at which the disk (v + r a, r) first contains point q (vectorised)."""
+    w = v - q
+    a2 = np.einsum("ij,ij->i", a, a) - 1.0
+    bb = np.einsum("ij,ij->i", a, w)
+    cc = np.einsum("ij,ij->i", w, w)
+    disc = bb * bb - a2 * cc
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = cc / (-bb + np.sqrt(np.maximum(disc, 0.0)))
+    ok = (bb < 0) & (disc >= 0)
+    return np.where(ok & (root > 0), root, np.inf)
+
+
+def corner_radii(verts, fam: CornerFamilies, edge_start, edge_end, vertex_edges, points):
+    """Radius of the corner disk(s) at every vertex (see the module docstring)."""
+    n = len(verts)
+    cap = fam.radius_cap()
+    reach = cap * (np.maximum(np.hypot(*fam.a1.T), np.hypot(*fam.a2.T)) + 1.0)
+    segs = shapely.linestrings(np.stack((edge_start, edge_end), axis=1))
+    tree = shapely.STRtree(segs)
+    vi, ei = tree.query(shapely.points(verts), predicate="dwithin", distance=reach)
+    incident = (ei == vertex_edges[vi, 0]) | (ei == vertex_edges[vi, 1])
+    vi, ei = vi[~incident], ei[~incident]
+    hit = np.full(n, np.inf)
+    for a in (fam.a1, fam.a2):
+        use = np.ones(len(vi), bool) if a is fam.a1 else fam.kind[vi] == REFLEX
+        if use.any():
+            r = first_hit_segments(verts[vi[use]], a[vi[use]], edge_start[ei[use]], edge_end[ei[use]])
+            np.minimum.at(hit, vi[use], r)
+    if len(points):
+        ptree = shapely.STRtree(shapely.points(points))
+        vj, pj = ptree.query(shapely.points(verts), predicate="dwithin", distance=reach)
+        for a in (fam.a1, fam.a2):
+            use = np.ones(len(vj), bool) if a is fam.a1 else fam.kind[vj] == REFLEX
+            if use.any():
+                r = first_hit_points(verts[vj[use]], a[vj[use]], points[pj[use]])
+                np.minimum.at(hit, vj[use], r)
+    return np.minimum(HIT_FRACTION * hit, cap)
+
+
+def shrink_overlaps(verts, fam: CornerFamilies, radii):
+    """Shrink corner disks of different vertices that overlap (one pass)."""
+    centres, rad, owner = corner_disks_arrays(verts, fam, radii)
+    boxes = shapely.box(
+        centres[:, 0] - rad, centres[:, 1] - rad, centres[:, 0] + rad, centres[:, 1] + rad
+    )
+    tree = shapely.STRtree(boxes)
+    i, j = tree.query(boxes, predicate="intersects")
+    keep = (i < j) & (owner[i] != owner[j])
+    i, j = i[keep], j[keep]
+    d = np.hypot(*(centres[i] - centres[j]).T)
+    bad = d < rad[i] + rad[j]
+    factor = np.ones(len(verts))
+    for a, b in zip(i[bad], j[bad], strict=True):
+        va, vb = owner[a], owner[b]
+        ua, ub = (centres[a] - verts[va]) / rad[a], (centres[b] - verts[vb]) / rad[b]
+        lo, hi = 0.0, 1.0
+        for _ in range(60):  # bisection on the common scale factor
+            f = 0.5 * (lo + hi)
+            ca = verts[va] + f * rad[a] * ua
+            cb = verts[vb] + f * rad[b] * ub
+            if math.dist(ca, cb) > f * (rad[a] + rad[b]):
+                lo = f
+            else:
+                hi = f
+        f = 0.8 * lo
+        factor[va] = min(factor[va], f)
+        factor[vb] = min(factor[vb], f)
+    return radii * factor
+
+
+def corner_disks_arrays(verts, fam, radii):
+    """Centres, radii and owning vertex of every corner disk."""
+    c1 = verts + radii[:, None] * fam.a1
+    rf = np.nonzero(fam.kind == REFLEX)[0]
+    c2 = verts[rf] + radii[rf, None] * fam.a2[rf]
+    centres = np.vstack((c1, c2))
+    rad = np.concatenate((radii, radii[rf]))
+    owner = np.concatenate((np.arange(len(verts)), rf))
+    return centres, rad, owner
+
+
+def point_hole_radii(points, edge_start, edge_end, disk_centres, disk_radii):
+    """Radius of the disk centred on each point hole: half its clearance."""
+    if len(points) == 0:
+        return np.zeros(0)
+    segs = shapely.linestrings(np.stack((edge_start, edge_end), axis=1))
+    tree = shapely.STRtree(segs)
+    pts = shapely.points(points)
+    _, d_edge = tree.query_nearest(pts, return_distance=True, all_matches=False)
+    clearance = np.asarray(d_edge, dtype=float)
+    if len(points) > 1:
+        from scipy.spatial import cKDTree
+
+        dd, _ = cKDTree(points).query(points, k=2)
+        clearance = np.minimum(clearance, 0.5 * dd[:, 1] / POINT_FRACTION)
+    boxes = shapely.box(
+        disk_centres[:, 0] - disk_radii,
+        disk_centres[:, 1] - disk_radii,
+        disk_centres[:, 0] + disk_radii,
+        disk_centres[:, 1] + disk_radii,
+    )
+    dtree = shapely.STRtree(boxes)
+    pi, di = dtree.query(pts, predicate="dwithin", distance=clearance)
+    if len(pi):
+        gap = np.hypot(*(points[pi] - disk_centres[di]).T) - disk_radii[di]
+        np.minimum.at(clearance, pi, gap)
+    return POINT_FRACTION * clearance

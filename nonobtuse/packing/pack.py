@@ -1,0 +1,399 @@
+"""Stage 1: pack the region with disks until every gap has at most four sides.
+
+``pack(region)`` runs the three steps of the paper's Section 3 in order:
+corner disks (:mod:`.corners`), hole connection (:mod:`.holes`) and recursive
+subdivision (:mod:`.subdivide`), and returns a frozen :class:`Packing`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import ConstructionError
+from ..frames.events import DiskPlaced, RegionClassified, StageStarted
+from .arcpolygon import Side, SideArrays, arc_polygon_area, cw_angle
+from .corners import (
+    CONVEX,
+    REFLEX,
+    STRAIGHT,
+    CornerFamilies,
+    corner_disks_arrays,
+    corner_radii,
+    point_hole_radii,
+    shrink_overlaps,
+)
+from .holes import first_hit, leftmost_point, splice
+from .subdivide import find_split_disk, piece_sizes, split_polygon
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class RemainderRegion:
+    """A gap of the packing: an arc polygon of at most four sides.
+
+    ``sides`` in order around it (region on the left); ``vertex`` is the index
+    of the vertex of P it holds (a corner region), or -1.
+    """
+
+    sides: tuple[Side, ...]
+    vertex: int = -1
+
+    @property
+    def holds_vertex(self) -> bool:
+        return self.vertex >= 0
+
+    @property
+    def n_sides(self) -> int:
+        return len(self.sides)
+
+
+@dataclass(frozen=True, eq=False)
+class Packing:
+    """Result of stage 1.
+
+    Attributes
+    ----------
+    region : the input region.
+    disks : (K, 3) float64 array of x, y, r.
+    disk_kinds : (K,) array of str: 'corner', 'reflex', 'point', 'bridge', 'split'.
+    overlaps : (0, 2) int array; hole connection here permits no overlaps.
+    regions : the remainder regions, corner regions first.
+    vertices : (n, 2) every vertex of P (outer ring, then holes, in ring order).
+    edge_start, edge_end, edge_normal : (n, 2) the edges of P (edge i leaves
+        vertex i) and their unit normals pointing into P.
+    """
+
+    region: Any
+    disks: np.ndarray
+    disk_kinds: np.ndarray
+    overlaps: np.ndarray
+    regions: tuple[RemainderRegion, ...]
+    vertices: np.ndarray
+    edge_start: np.ndarray
+    edge_end: np.ndarray
+    edge_normal: np.ndarray
+
+    def augmented(self, i: int) -> np.ndarray:
+        """The augmented region R+ of region i: R with the sectors of its arcs.
+
+        A polygon (vertices in counter-clockwise order) whose vertices are the
+        region's vertices (tangency points, and the vertex of P in a corner
+        region) and the centres of its arcs' disks.
+        """
+        out = []
+        for s in self.regions[i].sides:
+            out.append(s.start)
+            if s.disk is not None:
+                out.append(tuple(self.disks[s.disk, :2]))
+        return np.array(out)
+
+    def region_area(self, i: int) -> float:
+        """Area of remainder region i, computed from its arcs and segments."""
+        return arc_polygon_area(self.regions[i].sides, self.disks)
+
+    def counts(self) -> dict[str, int]:
+        """Disks by kind and regions by number of sides."""
+        out: dict[str, int] = {}
+        for k in self.disk_kinds:
+            out[f"disks_{k}"] = out.get(f"disks_{k}", 0) + 1
+        for r in self.regions:
+            key = "regions_corner" if r.holds_vertex else f"regions_{r.n_sides}_sided"
+            out[key] = out.get(key, 0) + 1
+        out["disks"] = len(self.disks)
+        out["regions"] = len(self.regions)
+        return out
+
+
+class _Builder:
+    """Mutable state while packing: disks, edges, rings."""
+
+    def __init__(self, region, recorder):
+        self.region = region
+        self.rec = recorder
+        rings = [np.asarray(region.outer, float)] + [np.asarray(h, float) for h in region.holes]
+        self.ring_of = np.concatenate([np.full(len(r), k) for k, r in enumerate(rings)])
+        self.verts = np.vstack(rings)
+        offs = np.cumsum([0] + [len(r) for r in rings])
+        self.ring_slices = [(int(offs[k]), int(offs[k + 1])) for k in range(len(rings))]
+        n = len(self.verts)
+        idx = np.arange(n)
+        nxt = idx + 1
+        prv = idx - 1
+        for a, b in self.ring_slices:
+            nxt[b - 1] = a
+            prv[a] = b - 1
+        self.next_v, self.prev_v = nxt, prv
+        self.edge_start = self.verts
+        self.edge_end = self.verts[nxt]
+        d = self.edge_end - self.edge_start
+        d = d / np.hypot(*d.T)[:, None]
+        self.edge_normal = np.column_stack((-d[:, 1], d[:, 0]))
+        self.disks: list[tuple[float, float, float]] = []
+        self.kinds: list[str] = []
+        self._disk_array = None
+
+    # -- disks -----------------------------------------------------------
+    def add_disk(self, x, y, r, kind, touches=(), pieces=()):
+        self.disks.append((float(x), float(y), float(r)))
+        self.kinds.append(kind)
+        self._disk_array = None
+        k = len(self.disks) - 1
+        if self.rec is not None:
+            self.rec.emit(DiskPlaced(k, kind, self.disks[-1], tuple(touches), tuple(pieces)))
+        return k
+
+    @property
+    def disk_array(self):
+        if self._disk_array is None or len(self._disk_array) != len(self.disks):
+            self._disk_array = np.array(self.disks, dtype=float).reshape(-1, 3)
+        return self._disk_array
+
+    def arrays(self, sides):
+        return SideArrays(sides, self.disk_array, self.edge_normal)
+
+    def edge_point(self, e, p):
+        """A point on edge e near p: exact on axis-parallel edges."""
+        a, b = self.edge_start[e], self.edge_end[e]
+        if a[0] == b[0]:
+            return (float(a[0]), float(p[1]))
+        if a[1] == b[1]:
+            return (float(p[0]), float(a[1]))
+        return (float(p[0]), float(p[1]))
+
+    def centre(self, side):
+        return tuple(self.disk_array[side.disk, :2]) if side.disk is not None else None
+
+
+def _sweep(o, s, e, expected):
+    """Clockwise sweep from s to e around o, disambiguated by its expected value."""
+    a = cw_angle(o, s, e)
+    if a - expected > math.pi:
+        a -= TWO_PI
+    elif expected - a > math.pi:
+        a += TWO_PI
+    return min(max(a, 0.0), TWO_PI)
+
+
+def _corners(b: _Builder):
+    """Corner disks; returns (big-region rings, corner regions)."""
+    verts = b.verts
+    fam = CornerFamilies(verts, verts[b.prev_v], verts[b.next_v])
+    vertex_edges = np.column_stack((b.prev_v, np.arange(len(verts))))
+    radii = corner_radii(
+        verts, fam, b.edge_start, b.edge_end, vertex_edges, np.asarray(b.region.points, float).reshape(-1, 2)
+    )
+    radii = shrink_overlaps(verts, fam, radii)
+    if not np.all(radii > 0):
+        bad = int(np.argmin(radii))
+        raise ConstructionError(f"corner disk at vertex {bad} has no room")
+    # arcs and tangency points around every vertex
+    around: list[list[Side]] = []
+    t_in: list[tuple[float, float]] = []
+    t_out: list[tuple[float, float]] = []
+    corner_regions = []
+    for i in range(len(verts)):
+        v = (float(verts[i, 0]), float(verts[i, 1]))
+        r = radii[i]
+        e_in, e_out = int(b.prev_v[i]), i
+        kind = fam.kind[i]
+        th = fam.theta[i]
+        if kind == STRAIGHT:
+            c = verts[i] + r * fam.a1[i]
+            k = b.add_disk(c[0], c[1], r, "corner", (f"vertex {i}",))
+            around.append([Side(k, -1, v, v, TWO_PI)])
+            t_in.append(v)
+            t_out.append(v)
+            continue
+        ti = b.edge_point(e_in, verts[i] + r * fam.g_in[i])
+        to = b.edge_point(e_out, verts[i] + r * fam.g_out[i])
+        t_in.append(ti)
+        t_out.append(to)
+        if kind == CONVEX:
+            c = verts[i] + r * fam.a1[i]
+            k = b.add_disk(c[0], c[1], r, "corner", (f"edge {e_in}", f"edge {e_out}"))
+            o = (c[0], c[1])
+            around.append([Side(k, -1, ti, to, _sweep(o, ti, to, math.pi + th))])
+            corner_regions.append(
+                (
+                    i,
+                    (
+                        Side(None, e_out, v, to),
+                        Side(k, -1, to, ti, _sweep(o, to, ti, math.pi - th)),
+                        Side(None, e_in, ti, v),
+                    ),
+                )
+            )
+        else:
+            c1 = verts[i] + r * fam.a1[i]
+            c2 = verts[i] + r * fam.a2[i]
+            tm = verts[i] + r * fam.g_mid[i]
+            tm = (float(tm[0]), float(tm[1]))
+            k1 = b.add_disk(c1[0], c1[1], r, "reflex", (f"edge {e_in}", f"bisector at vertex {i}"))
+            k2 = b.add_disk(c2[0], c2[1], r, "reflex", (f"edge {e_out}", f"bisector at vertex {i}"))
+            o1, o2 = (c1[0], c1[1]), (c2[0], c2[1])
+            half = 0.5 * th
+            around.append(
+                [
+                    Side(k1, -1, ti, tm, _sweep(o1, ti, tm, math.pi + half)),
+                    Side(k2, -1, tm, to, _sweep(o2, tm, to, math.pi + half)),
+                ]
+            )
+            corner_regions.append(
+                (
+                    i,
+                    (
+                        Side(None, e_out, v, to),
+                        Side(k2, -1, to, tm, _sweep(o2, to, tm, math.pi - half)),
+                        Side(k1, -1, tm, ti, _sweep(o1, tm, ti, math.pi - half)),
+                        Side(None, e_in, ti, v),
+                    ),
+                )
+            )
+    rings = []
+    for a, z in b.ring_slices:
+        ring: list[Side] = []
+        for i in range(a, z):
+            ring.extend(around[i])
+            j = int(b.next_v[i])
+            ring.append(Side(None, i, t_out[i], t_in[j]))
+        rings.append(ring)
+    return rings, corner_regions, fam, radii
+
+
+def _point_holes(b: _Builder):
+    pts = np.asarray(b.region.points, float).reshape(-1, 2)
+    if len(pts) == 0:
+        return []
+    d = b.disk_array
+    radii = point_hole_radii(pts, b.edge_start, b.edge_end, d[:, :2], d[:, 2])
+    rings = []
+    for q, (p, r) in enumerate(zip(pts, radii, strict=True)):
+        if not r > 0:
+            raise ConstructionError(f"point hole {q} has no room for a disk")
+        k = b.add_disk(p[0], p[1], r, "point", (f"point hole {q}",))
+        s = (float(p[0] - r), float(p[1]))
+        rings.append([Side(k, -1, s, s, TWO_PI)])
+    return rings
+
+
+def _connect(b: _Builder, outer, holes):
+    """Join every hole to the outer ring with bridge disks (module holes)."""
+    if not holes:
+        return outer
+    starts = []
+    for h in holes:
+        arr = b.arrays(h)
+        j, p, n = leftmost_point(h, arr)
+        starts.append((p[0], j, p, n))
+    order = sorted(range(len(holes)), key=lambda q: (starts[q][0], starts[q][2][1]))
+    connected = outer
+    for q in order:
+        ring = holes[q]
+        _, k, p, n = starts[q]
+        arr = b.arrays(connected)
+        j, r, t = first_hit(arr, p, n)
+        c = (p[0] + r * n[0], p[1] + r * n[1])
+        if connected[j].disk is None:
+            t = b.edge_point(connected[j].edge, t)
+        kd = b.add_disk(c[0], c[1], r, "bridge", (f"hole side at {p}", f"side at {t}"))
+        connected = splice(
+            connected, j, t, ring, k, p, kd, c, b.centre(connected[j]), b.centre(ring[k])
+        )
+    return connected
+
+
+def _admissible(sides):
+    if len(sides) > 4:
+        return False
+    objs = [(s.disk, s.edge) for s in sides]
+    if len(set(objs)) != len(objs):
+        return False
+    return all(s.disk is None or s.sweep < TWO_PI - 1e-9 for s in sides)
+
+
+def _subdivide(b: _Builder, big):
+    final = []
+    queue = deque([big])
+    guard = 0
+    while queue:
+        sides = queue.popleft()
+        if _admissible(sides):
+            final.append(tuple(sides))
+            continue
+        guard += 1
+        if guard > 100 * (len(b.verts) + len(b.region.points) + 10):
+            raise ConstructionError("subdivision does not terminate")
+        arr = b.arrays(sides)
+        disk, touch = find_split_disk(arr, allow_consecutive=len(sides) <= 4)
+        k = len(b.disks)
+        pieces, _ = split_polygon(sides, arr, k, disk, touch)
+        b.add_disk(
+            disk[0],
+            disk[1],
+            disk[2],
+            "split",
+            tuple(_describe(sides[j]) for j in touch),
+            tuple(piece_sizes(sorted(int(j) for j in touch), len(sides))),
+        )
+        queue.extend(pieces)
+    return final
+
+
+def _describe(s: Side):
+    return f"disk {s.disk}" if s.disk is not None else f"edge {s.edge}"
+
+
+def pack(region, *, recorder=None) -> Packing:
+    """Stage 1 of the algorithm: pack ``region`` with disks (paper Section 3).
+
+    Parameters
+    ----------
+    region : a :class:`nonobtuse.Region` (or anything :func:`nonobtuse.region.as_region`
+        accepts: a shapely Polygon, a coordinate sequence).
+    recorder : optional object with ``emit(event)``; receives the events of
+        :mod:`nonobtuse.frames.events` in algorithm order.
+
+    Returns
+    -------
+    Packing
+        Disks and remainder regions; every region has three or four sides and
+        the disks do not overlap.  Cost: near-linear for the corner and hole
+        steps; the subdivision is O(m log m) per split of an m-sided polygon.
+    """
+    from ..region import as_region
+
+    region = as_region(region)
+    b = _Builder(region, recorder)
+    if recorder is not None:
+        recorder.emit(StageStarted("corners"))
+    rings, corner_regions, _, _ = _corners(b)
+    point_rings = _point_holes(b)
+    if recorder is not None:
+        recorder.emit(StageStarted("holes"))
+    big = _connect(b, rings[0], rings[1:] + point_rings)
+    if recorder is not None:
+        recorder.emit(StageStarted("subdivision"))
+    final = _subdivide(b, big)
+    regions = [RemainderRegion(s, v) for v, s in corner_regions]
+    regions += [RemainderRegion(s) for s in final]
+    if recorder is not None:
+        for q, reg in enumerate(regions):
+            case = "corner" if reg.holds_vertex else f"{reg.n_sides}-sided"
+            recorder.emit(RegionClassified(q, case, reg.n_sides))
+    return Packing(
+        region=region,
+        disks=b.disk_array.copy(),
+        disk_kinds=np.array(b.kinds, dtype=object),
+        overlaps=np.zeros((0, 2), dtype=np.int64),
+        regions=tuple(regions),
+        vertices=b.verts.copy(),
+        edge_start=b.edge_start.copy(),
+        edge_end=b.edge_end.copy(),
+        edge_normal=b.edge_normal.copy(),
+    )
