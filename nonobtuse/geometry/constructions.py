@@ -161,3 +161,22 @@ def incentre(a, b, c):
     lc = math.dist(a, b)
     s = la + lb + lc
     return ((la * a[0] + lb * b[0] + lc * c[0]) / s, (la * a[1] + lb * b[1] + lc * c[1]) / s)
+
+
+def point_on_segment(a, b, p):
+    """The point of segment ab's line nearest p, exactly on it for axis-parallel ab.
+
+    On a slanted edge the projection is rounded to double precision (a few
+    ulps off the line at most); the certificate reports that offset.
+    """
+    if a[0] == b[0]:
+        return (float(a[0]), float(p[1]))
+    if a[1] == b[1]:
+        return (float(p[0]), float(a[1]))
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    # project from the nearer end point: smaller operands, smaller rounding
+    s = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)
+    if s <= 0.5:
+        return (float(a[0] + s * dx), float(a[1] + s * dy))
+    s = 1.0 - s
+    return (float(b[0] - s * dx), float(b[1] - s * dy))

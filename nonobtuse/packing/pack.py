@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConstructionError
+from ..geometry.constructions import point_on_segment
 from ..frames.events import DiskPlaced, RegionClassified, StageStarted
 from .arcpolygon import Side, SideArrays, arc_polygon_area, cw_angle
 from .corners import (
@@ -158,13 +159,8 @@ class _Builder:
         return SideArrays(sides, self.disk_array, self.edge_normal)
 
     def edge_point(self, e, p):
-        """A point on edge e near p: exact on axis-parallel edges."""
-        a, b = self.edge_start[e], self.edge_end[e]
-        if a[0] == b[0]:
-            return (float(a[0]), float(p[1]))
-        if a[1] == b[1]:
-            return (float(p[0]), float(a[1]))
-        return (float(p[0]), float(p[1]))
+        """A point on edge e near p (exact on axis-parallel edges)."""
+        return point_on_segment(self.edge_start[e], self.edge_end[e], p)
 
     def centre(self, side):
         return tuple(self.disk_array[side.disk, :2]) if side.disk is not None else None
