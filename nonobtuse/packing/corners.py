@@ -104,17 +104,16 @@ class CornerFamilies:
         self.a1[st] = n_in[st]
 
     def radius_cap(self):
-        """Largest radius keeping tangency points in the nearer part of each edge."""
+        """Largest radius keeping each disk's footprint in the nearer part of each edge.
+
+        The footprint of a disk tangent to an edge is the stretch of the edge
+        under it, [s - r, s + r] around its tangency point at distance s from
+        the vertex.  Keeping it within :data:`EDGE_FRACTION` of the edge makes
+        the disks of the two ends of an edge disjoint.
+        """
         gi = np.hypot(*self.g_in.T)
         go = np.hypot(*self.g_out.T)
-        with np.errstate(divide="ignore"):
-            cap = np.minimum(
-                np.where(gi > 0, EDGE_FRACTION * self.len_in / gi, np.inf),
-                np.where(go > 0, EDGE_FRACTION * self.len_out / go, np.inf),
-            )
-        straight = self.kind == STRAIGHT
-        cap[straight] = EDGE_FRACTION * np.minimum(self.len_in, self.len_out)[straight]
-        return cap
+        return EDGE_FRACTION * np.minimum(self.len_in / (gi + 1.0), self.len_out / (go + 1.0))
 
 
 def first_hit_segments(v, a, q0, q1):
@@ -190,21 +189,21 @@ def shrink_overlaps(verts, fam: CornerFamilies, radii):
     d = np.hypot(*(centres[i] - centres[j]).T)
     bad = d < rad[i] + rad[j]
     factor = np.ones(len(verts))
-    for a, b in zip(i[bad], j[bad], strict=True):
+    a, b = i[bad], j[bad]
+    if len(a):
         va, vb = owner[a], owner[b]
-        ua, ub = (centres[a] - verts[va]) / rad[a], (centres[b] - verts[vb]) / rad[b]
-        lo, hi = 0.0, 1.0
-        for _ in range(60):  # bisection on the common scale factor
+        ua = (centres[a] - verts[va]) / rad[a, None]
+        ub = (centres[b] - verts[vb]) / rad[b, None]
+        lo, hi = np.zeros(len(a)), np.ones(len(a))
+        for _ in range(60):  # bisection on the common scale factor of each pair
             f = 0.5 * (lo + hi)
-            ca = verts[va] + f * rad[a] * ua
-            cb = verts[vb] + f * rad[b] * ub
-            if math.dist(ca, cb) > f * (rad[a] + rad[b]):
-                lo = f
-            else:
-                hi = f
-        f = 0.8 * lo
-        factor[va] = min(factor[va], f)
-        factor[vb] = min(factor[vb], f)
+            ca = verts[va] + (f * rad[a])[:, None] * ua
+            cb = verts[vb] + (f * rad[b])[:, None] * ub
+            apart = np.hypot(*(ca - cb).T) > f * (rad[a] + rad[b])
+            lo = np.where(apart, f, lo)
+            hi = np.where(apart, hi, f)
+        np.minimum.at(factor, va, 0.8 * lo)
+        np.minimum.at(factor, vb, 0.8 * lo)
     return radii * factor
 
 
