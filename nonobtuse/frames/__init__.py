@@ -6,6 +6,8 @@ from .events import (
     ListRecorder,
     NullRecorder,
     RegionClassified,
+    RegionClosed,
+    RegionCreated,
     RegionTriangulated,
     StageStarted,
 )
@@ -16,6 +18,8 @@ __all__ = [
     "ListRecorder",
     "NullRecorder",
     "RegionClassified",
+    "RegionClosed",
+    "RegionCreated",
     "RegionTriangulated",
     "StageStarted",
 ]

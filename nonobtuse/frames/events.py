@@ -40,10 +40,39 @@ class DiskPlaced(Event):
 
 
 @dataclass(frozen=True)
+class RegionCreated(Event):
+    """A remainder region (arc polygon) appeared.
+
+    ``id`` numbers regions in order of creation; ``sides`` is a tuple of
+    :class:`~nonobtuse.packing.arcpolygon.Side`; ``vertex`` is the index of the
+    vertex of P a corner region holds (-1 otherwise).  During hole connection
+    the rings are shown as they were before the bridges; the joined polygon is
+    created once the holes are all connected.
+    """
+
+    id: int
+    sides: tuple = field(repr=False)
+    vertex: int = -1
+
+
+@dataclass(frozen=True)
+class RegionClosed(Event):
+    """A remainder region was split by a disk (or joined to others) and is gone."""
+
+    id: int
+
+
+@dataclass(frozen=True)
 class RegionClassified(Event):
-    """A remainder region reached its final form and the lemma that applies to it."""
+    """A final remainder region and the case of Section 4 that applies to it.
+
+    ``region`` indexes ``Packing.regions``; ``id`` is its creation number.
+    Cases: 'corner', 'three-sided straight', 'three-sided arcs',
+    'four-sided centred', 'four-sided reflex', 'four-sided uncentred'.
+    """
 
     region: int
+    id: int
     case: str
     n_sides: int
 

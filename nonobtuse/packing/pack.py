@@ -16,7 +16,7 @@ import numpy as np
 
 from ..errors import ConstructionError
 from ..geometry.constructions import point_on_segment
-from ..frames.events import DiskPlaced, RegionClassified, StageStarted
+from ..frames.events import DiskPlaced, RegionClosed, RegionCreated, StageStarted
 from .arcpolygon import Side, SideArrays, arc_polygon_area, cw_angle
 from .corners import (
     CONVEX,
@@ -44,6 +44,7 @@ class RemainderRegion:
 
     sides: tuple[Side, ...]
     vertex: int = -1
+    id: int = -1
 
     @property
     def holds_vertex(self) -> bool:
@@ -135,9 +136,22 @@ class _Builder:
         d = self.edge_end - self.edge_start
         d = d / np.hypot(*d.T)[:, None]
         self.edge_normal = np.column_stack((-d[:, 1], d[:, 0]))
+        self.next_id = 0
         self.disks: list[tuple[float, float, float]] = []
         self.kinds: list[str] = []
         self._disk_array = None
+
+    def open_region(self, sides, vertex=-1):
+        """Number a new remainder region and report it."""
+        k = self.next_id
+        self.next_id += 1
+        if self.rec is not None:
+            self.rec.emit(RegionCreated(k, tuple(sides), vertex))
+        return k
+
+    def close_region(self, k):
+        if self.rec is not None:
+            self.rec.emit(RegionClosed(k))
 
     # -- disks -----------------------------------------------------------
     def add_disk(self, x, y, r, kind, touches=(), pieces=()):
@@ -313,14 +327,14 @@ def _admissible(sides):
     return all(s.disk is None or s.sweep < TWO_PI - 1e-9 for s in sides)
 
 
-def _subdivide(b: _Builder, big):
+def _subdivide(b: _Builder, big, big_id):
     final = []
-    queue = deque([big])
+    queue = deque([(big, big_id)])
     guard = 0
     while queue:
-        sides = queue.popleft()
+        sides, rid = queue.popleft()
         if _admissible(sides):
-            final.append(tuple(sides))
+            final.append((tuple(sides), rid))
             continue
         guard += 1
         if guard > 100 * (len(b.verts) + len(b.region.points) + 10):
@@ -337,7 +351,8 @@ def _subdivide(b: _Builder, big):
             tuple(_describe(sides[j]) for j in touch),
             tuple(piece_sizes(sorted(int(j) for j in touch), len(sides))),
         )
-        queue.extend(pieces)
+        b.close_region(rid)
+        queue.extend((piece, b.open_region(piece)) for piece in pieces)
     return final
 
 
@@ -369,19 +384,25 @@ def pack(region, *, recorder=None) -> Packing:
     if recorder is not None:
         recorder.emit(StageStarted("corners"))
     rings, corner_regions, _, _ = _corners(b)
+    corner_ids = [b.open_region(sides, v) for v, sides in corner_regions]
     point_rings = _point_holes(b)
+    ring_ids = [b.open_region(r) for r in rings + point_rings]
     if recorder is not None:
         recorder.emit(StageStarted("holes"))
     big = _connect(b, rings[0], rings[1:] + point_rings)
+    if len(ring_ids) > 1:
+        for k in ring_ids:
+            b.close_region(k)
+        big_id = b.open_region(big)
+    else:
+        big_id = ring_ids[0]
     if recorder is not None:
         recorder.emit(StageStarted("subdivision"))
-    final = _subdivide(b, big)
-    regions = [RemainderRegion(s, v) for v, s in corner_regions]
-    regions += [RemainderRegion(s) for s in final]
-    if recorder is not None:
-        for q, reg in enumerate(regions):
-            case = "corner" if reg.holds_vertex else f"{reg.n_sides}-sided"
-            recorder.emit(RegionClassified(q, case, reg.n_sides))
+    final = _subdivide(b, big, big_id)
+    regions = [
+        RemainderRegion(s, v, k) for (v, s), k in zip(corner_regions, corner_ids, strict=True)
+    ]
+    regions += [RemainderRegion(s, -1, k) for s, k in final]
     return Packing(
         region=region,
         disks=b.disk_array.copy(),

@@ -14,11 +14,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConstructionError
-from ..frames.events import DiskPlaced, RegionTriangulated, StageStarted
+from ..frames.events import DiskPlaced, RegionClassified, RegionTriangulated, StageStarted
 from ..geometry.constructions import point_on_segment
-from .common import Obj
+import math
+
+from .common import Obj, orient
 from .corner import triangulate_corner
-from .four_sided import augmented_polygon, triangulate_four_sided
+from .four_sided import _circle_centre, augmented_polygon, triangulate_four_sided
 from .three_sided import triangulate_three_sided
 
 
@@ -31,6 +33,22 @@ def region_objects(packing, region):
             x, y, r = packing.disks[s.disk]
             objs.append(Obj(centre=(float(x), float(y)), radius=float(r)))
     return objs
+
+
+def classify(packing, region) -> str:
+    """The case of Section 4 that applies to a remainder region."""
+    if region.holds_vertex:
+        return "corner"
+    sides = region.sides
+    if len(sides) == 3:
+        return "three-sided straight" if any(s.disk is None for s in sides) else "three-sided arcs"
+    if any(s.disk is not None and s.sweep > math.pi for s in sides):
+        return "four-sided reflex"
+    ts = [s.start for s in sides]
+    c = _circle_centre(ts)
+    if c is not None and all(orient(ts[i], ts[(i + 1) % 4], c) > 0 for i in range(4)):
+        return "four-sided centred"
+    return "four-sided uncentred"
 
 
 def triangulate_region(packing, region):
@@ -72,6 +90,8 @@ def assemble(packing, *, recorder=None):
     if recorder is not None:
         recorder.emit(StageStarted("triangulation"))
     for q, region in enumerate(packing.regions):
+        if recorder is not None:
+            recorder.emit(RegionClassified(q, region.id, classify(packing, region), region.n_sides))
         tris, name, disks = triangulate_region(packing, region)
         if tris is None:
             raise ConstructionError(

@@ -1,0 +1,72 @@
+"""The top-level entry points: ``pack`` and ``triangulate``."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .mesh import Triangulation
+from .packing import pack
+from .triangulation import assemble
+
+
+def triangulate(region, *, points=None, recorder=None):
+    """Nonobtuse triangulation of a polygonal region with O(n) triangles.
+
+    The algorithm of Bern, Mitchell and Ruppert: stage 1 packs the region with
+    disks until every gap has at most four sides (:func:`nonobtuse.pack`);
+    stage 2 triangulates every augmented gap with right and acute triangles
+    that fit together edge to edge (Theorem 1).
+
+    Parameters
+    ----------
+    region : Region, shapely Polygon or MultiPolygon, or a coordinate sequence
+        of the outer ring.  A MultiPolygon is triangulated component by
+        component and the results merged into one mesh (its ``packing`` and
+        ``region`` are then lists, one per component).
+    points : optional extra point holes (isolated interior points that must be
+        mesh vertices), added to the region's own.
+    recorder : optional event recorder (see :mod:`nonobtuse.frames`).
+
+    Returns
+    -------
+    Triangulation
+
+    Examples
+    --------
+    >>> import nonobtuse
+    >>> mesh = nonobtuse.triangulate([(0, 0), (2, 0), (2, 1), (0, 1)])
+    >>> bool(mesh.max_angle() <= np.pi / 2 + 1e-12)
+    True
+    >>> mesh.verify().valid
+    True
+    """
+    from .region import as_region, regions_from_shapely
+
+    try:
+        import shapely
+
+        multi = isinstance(region, shapely.MultiPolygon)
+    except ImportError:  # pragma: no cover - shapely is a core dependency
+        multi = False
+    if multi:
+        parts = [triangulate(r, recorder=recorder) for r in regions_from_shapely(region, points=points or ())]
+        return _merge(parts)
+    reg = as_region(region, points=points)
+    packing = pack(reg, recorder=recorder)
+    pts, tris, kinds, extra = assemble(packing, recorder=recorder)
+    return Triangulation(pts, tris, kinds, packing, reg, extra)
+
+
+def _merge(parts):
+    offs = np.cumsum([0] + [p.n_points for p in parts])
+    return Triangulation(
+        np.vstack([p.points for p in parts]),
+        np.vstack([p.triangles + o for p, o in zip(parts, offs, strict=False)]),
+        np.concatenate([p.kinds for p in parts]),
+        [p.packing for p in parts],
+        [p.region for p in parts],
+        np.vstack([p.centring_disks for p in parts]),
+    )
+
+
+__all__ = ["pack", "triangulate"]
