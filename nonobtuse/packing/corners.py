@@ -219,7 +219,11 @@ def corner_disks_arrays(verts, fam, radii):
 
 
 def point_hole_radii(points, edge_start, edge_end, disk_centres, disk_radii):
-    """Radius of the disk centred on each point hole: half its clearance."""
+    """Radius of the disk centred on each point hole: a fraction of its clearance.
+
+    The clearance is the distance to the nearest edge, corner disk, or half the
+    distance to the nearest other point hole.
+    """
     if len(points) == 0:
         return np.zeros(0)
     segs = shapely.linestrings(np.stack((edge_start, edge_end), axis=1))
@@ -231,7 +235,8 @@ def point_hole_radii(points, edge_start, edge_end, disk_centres, disk_radii):
         from scipy.spatial import cKDTree
 
         dd, _ = cKDTree(points).query(points, k=2)
-        clearance = np.minimum(clearance, 0.5 * dd[:, 1] / POINT_FRACTION)
+        # half way to the nearest point hole: the two disks then keep a gap
+        clearance = np.minimum(clearance, 0.5 * dd[:, 1])
     boxes = shapely.box(
         disk_centres[:, 0] - disk_radii,
         disk_centres[:, 1] - disk_radii,

@@ -56,48 +56,73 @@ def augmented_polygon(objs, ts):
     return out
 
 
-def _ear_point(ob, t_a, t_b, on_edge):
+def _ear_point(ob, t_a, t_b, on_edge, line=None):
+    """Radical centre for an ear: its pole, or the midpoint on a straight ear.
+
+    When a diagonal object is a straight side, the pole of an ear tangent to it
+    lies on that side (the tangent there is the side itself): it is put on the
+    edge exactly.
+    """
     if ob.is_line:
         return on_edge(ob.edge, midpoint(t_a, t_b))
-    return pole(ob.centre, ob.radius, t_a, t_b)
+    p = pole(ob.centre, ob.radius, t_a, t_b)
+    if p is not None and line is not None:
+        p = on_edge(line.edge, p)
+    return p
 
 
 def power_fan(objs, ts, diagonal, on_edge):
-    """The power fan with the diagonal through objects (diagonal, diagonal + 2)."""
+    """The power fan with the diagonal through objects (diagonal, diagonal + 2).
+
+    One diagonal object may be a straight side: then q is the foot of the
+    other diagonal disk's centre on it (a safe Steiner point on P's boundary)
+    and both ear points lie on that side.
+    """
     k = (diagonal + 3) % 4  # rotate so that the diagonal objects sit at 1 and 3
     objs = objs[k:] + objs[:k]
     ts = ts[k:] + ts[:k]
     d1, d3 = objs[1], objs[3]
-    if d1.is_line or d3.is_line:
+    if d1.is_line and d3.is_line:
         return None
-    p0 = _ear_point(objs[0], ts[0], ts[1], on_edge)
-    p2 = _ear_point(objs[2], ts[2], ts[3], on_edge)
+    line = d1 if d1.is_line else d3 if d3.is_line else None
+    p0 = _ear_point(objs[0], ts[0], ts[1], on_edge, line)
+    p2 = _ear_point(objs[2], ts[2], ts[3], on_edge, line)
     if p0 is None or p2 is None:
         return None
-    q = radical_foot(d1.centre, d1.radius, d3.centre, d3.radius)
-    o1, o3 = d1.centre, d3.centre
+    if line is None:
+        q = radical_foot(d1.centre, d1.radius, d3.centre, d3.radius)
+    else:
+        q = on_edge(line.edge, (d3 if d1.is_line else d1).centre)
+    # the two halves of R+ cut by the diagonal, with q marked by None
     halves = []
-    for ear, p, ta, tb, oa, ob in ((objs[0], p0, ts[0], ts[1], o1, o3), (objs[2], p2, ts[2], ts[3], o3, o1)):
+    for ear, p, ta, tb, da, db in (
+        (objs[0], p0, ts[0], ts[1], d1, d3),
+        (objs[2], p2, ts[2], ts[3], d3, d1),
+    ):
+        poly = [ta] + ([] if ear.is_line else [ear.centre]) + [tb]
+        poly += ([] if da.is_line else [da.centre]) + [None] + ([] if db.is_line else [db.centre])
+        # the polygon edge that holds p: the straight ear, or the straight diagonal side
         if ear.is_line:
-            halves.append((p, [ta, tb, oa, None, ob], 0))
+            skip = 0
+        elif da.is_line:
+            skip = poly.index(tb)
+        elif db.is_line:
+            skip = len(poly) - 1
         else:
-            halves.append((p, [ta, ear.centre, tb, oa, None, ob], None))
-    merged = all(angle_at(o1, p, o3) <= HALF_PI + ANGLE_SLACK for p in (p0, p2))
-    tris = []
-    for p, poly, skip in halves:
-        i = poly.index(None)
-        if merged:
-            poly = poly[:i] + poly[i + 1 :]
-        else:
-            poly = poly[:i] + [q] + poly[i + 1 :]
-        tris += fan(p, poly, skip)
-    if good(tris):
-        return tris
-    if merged:  # the merged form failed: try with q
+            skip = None
+        halves.append((p, poly, skip))
+    o1, o3 = d1.centre, d3.centre
+    merged = line is None and all(angle_at(o1, p, o3) <= HALF_PI + ANGLE_SLACK for p in (p0, p2))
+    for use_q in (False, True) if merged else (True,):
         tris = []
         for p, poly, skip in halves:
             i = poly.index(None)
-            tris += fan(p, poly[:i] + [q] + poly[i + 1 :], skip)
+            if use_q:
+                ring = poly[:i] + [q] + poly[i + 1 :]
+            else:
+                ring = poly[:i] + poly[i + 1 :]
+                skip = None if skip is None else (skip if skip < i else skip - 1)
+            tris += fan(p, ring, skip)
         if good(tris):
             return tris
     return None
