@@ -327,20 +327,47 @@ def _admissible(sides):
     return all(s.disk is None or s.sweep < TWO_PI - 1e-9 for s in sides)
 
 
+def _triangulable(b: _Builder, sides) -> bool:
+    """Whether stage 2 has a construction for this final region."""
+    from ..triangulation.assemble import triangulate_sides
+
+    tris = triangulate_sides(sides, False, b.disk_array, b.edge_start, b.edge_end, b.edge_normal)[0]
+    return tris is not None
+
+
+def _awkward_side(sides):
+    """The side a further split should be centred on: a straight side, else a reflex arc."""
+    for j, s in enumerate(sides):
+        if s.disk is None:
+            return j
+    return max(range(len(sides)), key=lambda j: sides[j].sweep)
+
+
 def _subdivide(b: _Builder, big, big_id):
+    """Split arc polygons until each has at most four sides (Lemma 1).
+
+    A four-sided region that none of the stage 2 constructions can take (a
+    straight or reflex side in an uncentred configuration, rare) is split once
+    more by the disk tangent to that side and its two neighbours; the two
+    three-sided pieces always triangulate and the four-sided one is retried.
+    """
     final = []
-    queue = deque([(big, big_id)])
+    queue = deque([(big, big_id, False)])
     guard = 0
+    limit = 100 * (len(b.verts) + len(b.region.points) + 10)
     while queue:
-        sides, rid = queue.popleft()
-        if _admissible(sides):
-            final.append((tuple(sides), rid))
-            continue
+        sides, rid, forced = queue.popleft()
+        prefer = None
+        if not forced and _admissible(sides):
+            if len(sides) == 3 or _triangulable(b, sides):
+                final.append((tuple(sides), rid))
+                continue
+            prefer = _awkward_side(sides)
         guard += 1
-        if guard > 100 * (len(b.verts) + len(b.region.points) + 10):
+        if guard > limit:
             raise ConstructionError("subdivision does not terminate")
         arr = b.arrays(sides)
-        disk, touch = find_split_disk(arr, allow_consecutive=len(sides) <= 4)
+        disk, touch = find_split_disk(arr, allow_consecutive=len(sides) <= 4, prefer=prefer)
         k = len(b.disks)
         pieces, _ = split_polygon(sides, arr, k, disk, touch)
         b.add_disk(
@@ -352,7 +379,7 @@ def _subdivide(b: _Builder, big, big_id):
             tuple(piece_sizes(sorted(int(j) for j in touch), len(sides))),
         )
         b.close_region(rid)
-        queue.extend((piece, b.open_region(piece)) for piece in pieces)
+        queue.extend((piece, b.open_region(piece), False) for piece in pieces)
     return final
 
 

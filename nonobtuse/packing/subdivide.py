@@ -144,9 +144,11 @@ def validate_disk(arr: SideArrays, triple, disk):
     return touch
 
 
-def find_split_disk(arr: SideArrays, *, allow_consecutive=False):
+def find_split_disk(arr: SideArrays, *, allow_consecutive=False, prefer=None):
     """A valid disk tangent to three (or more) sides of an arc polygon.
 
+    ``prefer``: a side index; candidates tangent to it and both its neighbours
+    are tried first (used to cut an awkward side out of a four-sided region).
     Returns ``(x, y, r), touched_sides``.  Raises ConstructionError if none is
     found after refining the samples :data:`MAX_REFINE` times.
     """
@@ -177,7 +179,12 @@ def find_split_disk(arr: SideArrays, *, allow_consecutive=False):
             if not allow_consecutive:
                 keep = worst < m
                 tl, centres, radii, worst = tl[keep], centres[keep], radii[keep], worst[keep]
-            rank = np.lexsort((-radii, worst))
+            if prefer is None:
+                rank = np.lexsort((-radii, worst))
+            else:
+                around = {(prefer - 1) % m, prefer, (prefer + 1) % m}
+                hit = np.array([set(t) == around for t in tl.tolist()], dtype=bool)
+                rank = np.lexsort((-radii, ~hit))
             n_tried = 0
             for q in rank:
                 key = tuple(tl[q])

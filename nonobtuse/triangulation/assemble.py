@@ -24,15 +24,20 @@ from .four_sided import _circle_centre, augmented_polygon, triangulate_four_side
 from .three_sided import triangulate_three_sided
 
 
-def region_objects(packing, region):
+def side_objects(sides, disks, edge_normal):
+    """The objects (disks or lines of P) that carry a region's sides."""
     objs = []
-    for s in region.sides:
+    for s in sides:
         if s.disk is None:
-            objs.append(Obj(edge=s.edge, normal=tuple(packing.edge_normal[s.edge])))
+            objs.append(Obj(edge=s.edge, normal=tuple(edge_normal[s.edge])))
         else:
-            x, y, r = packing.disks[s.disk]
+            x, y, r = disks[s.disk]
             objs.append(Obj(centre=(float(x), float(y)), radius=float(r)))
     return objs
+
+
+def region_objects(packing, region):
+    return side_objects(region.sides, packing.disks, packing.edge_normal)
 
 
 def classify(packing, region) -> str:
@@ -53,13 +58,29 @@ def classify(packing, region) -> str:
 
 def triangulate_region(packing, region):
     """(triangles, construction name, extra disks) for one remainder region."""
+    return triangulate_sides(
+        region.sides,
+        region.holds_vertex,
+        packing.disks,
+        packing.edge_start,
+        packing.edge_end,
+        packing.edge_normal,
+    )
+
+
+def triangulate_sides(sides, holds_vertex, disks, edge_start, edge_end, edge_normal):
+    """Triangles of R+ for a region given by its sides: (triangles, name, extra disks).
+
+    ``triangles`` is None when no construction applies (the packing stage then
+    splits the region further).
+    """
 
     def on_edge(e, p):
-        return point_on_segment(packing.edge_start[e], packing.edge_end[e], p)
+        return point_on_segment(edge_start[e], edge_end[e], p)
 
-    objs = region_objects(packing, region)
-    ts = [s.start for s in region.sides]
-    if region.holds_vertex:
+    objs = side_objects(sides, disks, edge_normal)
+    ts = [s.start for s in sides]
+    if holds_vertex:
         return triangulate_corner(augmented_polygon(objs, ts)), "corner", ()
     if len(objs) == 3:
         tris, name = triangulate_three_sided(objs, ts, on_edge)

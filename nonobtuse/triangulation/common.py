@@ -47,14 +47,32 @@ def max_angle(t):
     return max(angle_at(c, a, b), angle_at(a, b, c), angle_at(b, c, a))
 
 
-def good(triangles, slack=ANGLE_SLACK):
-    """Whether every triangle is counter-clockwise, non-degenerate and nonobtuse."""
+def rounding_slack(t):
+    """Angle error that rounding the corners of triangle t to doubles can cause.
+
+    A corner at distance |x| from the origin moves by up to an ulp, about
+    2.2e-16 |x|; over an edge of length l that turns an angle by |x| eps / l.
+    Far from the origin (coordinates 1e6, features of size 10) this exceeds
+    1e-12 rad, and no construction in floating point can do better.
+    """
+    a, b, c = t
+    size = max(abs(a[0]), abs(a[1]), abs(b[0]), abs(b[1]), abs(c[0]), abs(c[1]))
+    shortest = min(math.dist(a, b), math.dist(b, c), math.dist(c, a))
+    return ANGLE_SLACK + 16 * 2.220446049250313e-16 * size / max(shortest, 1e-300)
+
+
+def good(triangles):
+    """Whether every triangle is counter-clockwise, non-degenerate and nonobtuse.
+
+    Nonobtuse up to :func:`rounding_slack`: the right angles of the
+    constructions are right only up to rounding.
+    """
     for t in triangles:
         a, b, c = t
         scale = max(abs(b[0] - a[0]), abs(b[1] - a[1]), abs(c[0] - a[0]), abs(c[1] - a[1]))
         if not orient(a, b, c) > 1e-13 * scale * scale:
             return False
-        if max_angle(t) > HALF_PI + slack:
+        if max_angle(t) > HALF_PI + rounding_slack(t):
             return False
     return True
 
