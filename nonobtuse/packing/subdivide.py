@@ -38,10 +38,32 @@ MAX_CANDIDATES = 64
 
 
 def _samples(arr: SideArrays, counts):
-    lab = np.repeat(np.arange(len(arr)), counts)
+    """Samples of every side: ``counts`` evenly spaced, plus a geometric grading.
+
+    Where a side meets a much shorter neighbour, the neighbour's features are
+    small, so extra samples at distances L/2, L/4, ... from that end reach down
+    to the neighbour's size (a tiny disk next to a huge one needs them: a
+    radius ratio of 1e6 costs 20 samples, not a million).
+    """
+    m = len(arr)
+    lab = np.repeat(np.arange(m), counts)
     starts = np.cumsum(counts) - counts
     j = np.arange(len(lab)) - np.repeat(starts, counts)
     frac = (j + 0.5) / np.repeat(counts, counts)
+    lengths = arr.lengths()
+    spacing = lengths / counts
+    extra_lab, extra_frac = [], []
+    for end, nb in ((0, np.roll(lengths, 1)), (1, np.roll(lengths, -1))):
+        ratio = spacing / np.maximum(nb, 1e-300)
+        need = np.nonzero(ratio > 1.0)[0]
+        for i in need:
+            levels = min(int(np.ceil(np.log2(ratio[i]))) + 2, 60)
+            f = 0.5 / counts[i] * 0.5 ** np.arange(1, levels + 1)
+            extra_lab.append(np.full(levels, i))
+            extra_frac.append(f if end == 0 else 1.0 - f)
+    if extra_lab:
+        lab = np.concatenate([lab] + extra_lab)
+        frac = np.concatenate([frac] + extra_frac)
     return arr.point_at(lab, frac), lab
 
 
