@@ -14,13 +14,14 @@ from __future__ import annotations
 from .api import pack, triangulate
 from .errors import ConstructionError, InvalidMeshError, InvalidRegionError, NonobtuseError
 from .mesh import Triangulation
+from .region import Region
+
+# bound after the submodule import, so the name is the function, not the module
+from .verify import Certificate, VerificationError, verify
 
 __version__ = "0.1.0"
 
 _LAZY = {
-    "Region": ("nonobtuse.region", "Region"),
-    "verify": ("nonobtuse.verify", "verify"),
-    "Certificate": ("nonobtuse.verify", "Certificate"),
     "steps": ("nonobtuse.frames.history", "steps"),
     "History": ("nonobtuse.frames.history", "History"),
     "examples": ("nonobtuse.examples", None),
@@ -43,12 +44,14 @@ def __getattr__(name):
 
 
 __all__ = [
+    "Certificate",
     "ConstructionError",
     "InvalidMeshError",
     "InvalidRegionError",
     "NonobtuseError",
     "Region",
     "Triangulation",
+    "VerificationError",
     "pack",
     "steps",
     "triangulate",

@@ -176,8 +176,9 @@ def find_split_disk(arr: SideArrays, *, allow_consecutive=False, prefer=None):
     """
     m = len(arr)
     counts = _initial_counts(arr)
-    tried = set()
     for _ in range(MAX_REFINE):
+        # a triple that failed from a coarse guess is retried from a finer one
+        tried = set()
         pts, lab = _samples(arr, counts)
         tri = Delaunay(pts, qhull_options="Qbb Qc Qz Q12").simplices
         tl = lab[tri]
