@@ -91,7 +91,7 @@ def apollonius(kinds, a, b, guess, *, max_iter=60):
     if not (r > 0.0 and math.isfinite(x) and math.isfinite(y)):
         return None
     res = tangency_residuals((x, y), r, kinds, a, b)
-    if np.max(np.abs(res)) > 1e-10 * (r + 1e-300):
+    if np.max(np.abs(res)) > 1e-10 * r + 1e-13 * (abs(x) + abs(y)):
         return None
     return x, y, r
 

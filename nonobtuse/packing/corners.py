@@ -179,15 +179,18 @@ def corner_radii(verts, fam: CornerFamilies, edge_start, edge_end, vertex_edges,
 def shrink_overlaps(verts, fam: CornerFamilies, radii):
     """Shrink corner disks of different vertices that overlap (one pass)."""
     centres, rad, owner = corner_disks_arrays(verts, fam, radii)
+    # boxes a little larger than the disks, so that touching disks are found
+    grow = rad * (1 + 1e-6) + 1e-15 * np.abs(centres).max(axis=1)
     boxes = shapely.box(
-        centres[:, 0] - rad, centres[:, 1] - rad, centres[:, 0] + rad, centres[:, 1] + rad
+        centres[:, 0] - grow, centres[:, 1] - grow, centres[:, 0] + grow, centres[:, 1] + grow
     )
     tree = shapely.STRtree(boxes)
     i, j = tree.query(boxes, predicate="intersects")
     keep = (i < j) & (owner[i] != owner[j])
     i, j = i[keep], j[keep]
     d = np.hypot(*(centres[i] - centres[j]).T)
-    bad = d < rad[i] + rad[j]
+    # near-tangency counts too: two disks must keep a visible gap
+    bad = d < (rad[i] + rad[j]) * (1 + 1e-6)
     factor = np.ones(len(verts))
     a, b = i[bad], j[bad]
     if len(a):

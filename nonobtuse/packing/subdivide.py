@@ -34,6 +34,7 @@ TANGENT_TOL = 1e-9
 #: a tangency point must lie this far (relative) inside its side
 EXTENT_MARGIN = 1e-9
 MAX_REFINE = 10
+EPS = 2.220446049250313e-16
 MAX_CANDIDATES = 64
 
 
@@ -153,9 +154,11 @@ def validate_disk(arr: SideArrays, triple, disk):
             return None
     d = arr.distances(x)
     d[list(triple)] = r
-    if np.any(d < r * (1 - TANGENT_TOL)):
+    # far from the origin, rounding of the coordinates themselves dominates
+    slack = r * TANGENT_TOL + 64 * EPS * (abs(x[0]) + abs(x[1]))
+    if np.any(d < r - slack):
         return None
-    touch = np.nonzero(d <= r * (1 + TANGENT_TOL))[0]
+    touch = np.nonzero(d <= r + slack)[0]
     for j in touch:
         if j not in triple and not _within(arr, j, tangency_point(arr, j, x, r)):
             return None
