@@ -183,12 +183,16 @@ def find_split_disk(arr: SideArrays, *, allow_consecutive=False, prefer=None):
         # a triple that failed from a coarse guess is retried from a finer one
         tried = set()
         pts, lab = _samples(arr, counts)
-        tri = Delaunay(pts, qhull_options="Qbb Qc Qz Q12").simplices
+        # Delaunay in local coordinates: far from the origin qhull loses digits
+        origin = pts.mean(axis=0)
+        local = pts - origin
+        tri = Delaunay(local, qhull_options="Qbb Qc Qz Q12").simplices
         tl = lab[tri]
         ok = (tl[:, 0] != tl[:, 1]) & (tl[:, 1] != tl[:, 2]) & (tl[:, 0] != tl[:, 2])
         tri, tl = tri[ok], np.sort(tl[ok], axis=1)
         if len(tri):
-            centres, radii = _circumcircles(pts[tri])
+            centres, radii = _circumcircles(local[tri])
+            centres = centres + origin
             fin = np.isfinite(radii)
             tri, tl, centres, radii = tri[fin], tl[fin], centres[fin], radii[fin]
             # one candidate per triple of sides: the largest circle
@@ -235,7 +239,7 @@ def find_split_disk(arr: SideArrays, *, allow_consecutive=False, prefer=None):
                 if not allow_consecutive and max(piece_sizes(list(touch), m)) >= m:
                     continue
                 return sol, touch
-        counts = _refine(arr, counts, pts, lab)
+        counts = _refine(arr, counts, local, lab)
     raise ConstructionError(f"no disk tangent to three sides found in an arc polygon of {m} sides")
 
 
