@@ -63,7 +63,8 @@ rounding each coordinate to nearest gives at most about 0.7).  The mesh then
 covers a region that differs from the input by slivers of that width, so the
 areas cannot agree exactly: ``area_exact_equal`` is then False, but this alone
 does not make the mesh invalid when every offset is within tolerance and the
-relative area difference is below ``1e-12``.  ``boundary_offset_max`` (relative
+area difference is below what those offsets can cause (the sum over the
+off-edge points of distance times edge length) or below ``1e-12`` relative.  ``boundary_offset_max`` (relative
 to the edge length) and ``boundary_offset_ulps`` report the largest offset.
 
 Cost
@@ -414,7 +415,11 @@ def verify(region, points, triangles, *, vertex_tolerance_ulps: float | None = N
     if not area_equal:
         diff = abs(twice_mesh - twice_region)
         rel = float(diff / abs(twice_region)) if twice_region else math.inf
-        excused = offsets.count > 0 and offsets.within_tol and rel < AREA_RELATIVE_TOLERANCE
+        excused = (
+            offsets.count > 0
+            and offsets.within_tol
+            and (rel < AREA_RELATIVE_TOLERANCE or float(diff) <= 2.0 * offsets.twice_area_bound)
+        )
         if not excused:
             report.add(
                 f"mesh area {float(twice_mesh / 2)!r} differs from region area "
@@ -576,6 +581,7 @@ class _Offsets:
     within_tol: bool
     relative: float
     ulps: float
+    twice_area_bound: float = 0.0  # how much the off-edge points can change twice the area
 
 
 def _check_rings(pts, rings, edges: _Edges, order, zsorted, report, tol_ulps) -> _Offsets:
@@ -744,7 +750,12 @@ def _check_steiner(pts, seg_a, seg_b, seg_prev, seg_cur, seg_name, report, tol_u
         ),
         "boundary points off their edge",
     )
-    return _Offsets(int(off.size), not too_far.size, float(relative.max()), float(ulps.max()))
+    # moving a boundary point by dist off an edge of length L changes the area by
+    # at most dist * L / 2 (the two thin triangles it makes with the edge)
+    bound = float(np.sum(dist * length))
+    return _Offsets(
+        int(off.size), not too_far.size, float(relative.max()), float(ulps.max()), bound
+    )
 
 
 # --------------------------------------------------------------------------
