@@ -208,9 +208,20 @@ def find_split_disk(arr: SideArrays, *, allow_consecutive=False, prefer=None):
             worst = sizes.max(axis=1)
             if not allow_consecutive:
                 keep = worst < m
-                tl, centres, radii, worst = tl[keep], centres[keep], radii[keep], worst[keep]
+                tl, centres, radii, worst, sizes = (
+                    tl[keep], centres[keep], radii[keep], worst[keep], sizes[keep]
+                )
             if prefer is None:
-                rank = np.lexsort((-radii, worst))
+                # Every split of an m-sided polygon into 3- and 4-sided pieces ends
+                # with m - 3 four-sided regions whatever the choices, and with
+                # 2D + 4 - m three-sided ones for D disks: so the fewest disks and
+                # triangles come from splits that cut off no three-sided piece and
+                # many four-sided ones.
+                n3 = (sizes == 3).sum(axis=1)
+                n4 = (sizes == 4).sum(axis=1)
+                # ... but only among splits balanced enough to keep the depth O(log m)
+                lopsided = worst > max(0.75 * m, 8)
+                rank = np.lexsort((-radii, worst, -n4, n3, lopsided))
             else:
                 around = {(prefer - 1) % m, prefer, (prefer + 1) % m}
                 hit = np.array([set(t) == around for t in tl.tolist()], dtype=bool)
