@@ -271,6 +271,9 @@ def write_mesh(tri, path, *, instance=None, instance_uid: str | None = None) -> 
         _atomic_pair(tri, stem)
         return path
     mesh = to_meshio(tri, cell_data=fmt in _CELL_DATA_FORMATS)
+    if fmt == "ply" and mesh.cells[0].data.size and mesh.cells[0].data.max() < 2**31:
+        # PLY has no 64-bit integers (meshio would cast, with a warning)
+        mesh = type(mesh)(mesh.points, [("triangle", mesh.cells[0].data.astype(np.int32))])
     if fmt.startswith("gmsh"):
         codes = mesh.cell_data["construction"][0]
         mesh.cell_data["gmsh:physical"] = [codes]
@@ -510,7 +513,8 @@ def read_mesh(path) -> tuple[np.ndarray, np.ndarray]:
     import meshio
 
     try:
-        mesh = meshio.read(path, file_format=fmt)
+        with np.errstate(over="ignore"):  # meshio's STL size check overflows a uint32
+            mesh = meshio.read(path, file_format=fmt)
     except Exception as exc:  # meshio's readers raise anything; name the file
         raise ValueError(f"{path}: meshio could not read it as {fmt}: "
                          f"{type(exc).__name__}: {exc}") from exc
