@@ -103,12 +103,12 @@ def load_points(spec) -> np.ndarray:
         else:
             rows = []
             for k, line in enumerate(text.splitlines(), 1):
-                line = line.split("#", 1)[0].replace(",", " ").split()
-                if not line:
+                fields = line.split("#", 1)[0].replace(",", " ").split()
+                if not fields:
                     continue
-                if len(line) != 2:
-                    raise ValueError(f"line {k}: expected two numbers, got {len(line)}")
-                rows.append([float(line[0]), float(line[1])])
+                if len(fields) != 2:
+                    raise ValueError(f"line {k}: expected two numbers, got {len(fields)}")
+                rows.append([float(fields[0]), float(fields[1])])
             pts = np.asarray(rows, dtype=np.float64).reshape(-1, 2)
     except (ValueError, TypeError) as exc:
         raise CLIError(f"{spec}: not a list of points ({_one_line(exc)})") from exc

@@ -532,12 +532,12 @@ def _checked(path, pts, tris):
 
 
 def _numbers(path: Path) -> list[list[str]]:
-    rows = []
+    rows: list[list[str]] = []
     with open(path, encoding="ascii") as f:
         for line in f:
-            line = line.split("#", 1)[0].split()
-            if line:
-                rows.append(line)
+            fields = line.split("#", 1)[0].split()
+            if fields:
+                rows.append(fields)
     if not rows:
         raise ValueError(f"{path}: empty file")
     return rows

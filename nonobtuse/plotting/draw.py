@@ -542,23 +542,26 @@ def animate(history, path, fps: int = 10, max_frames: int = 200, progress: bool 
         else:
             first = render(frames[0])
             h, w = first.shape[:2]
+            assert ffmpeg is not None
             cmd = [ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24",
                    "-s", f"{w}x{h}", "-r", str(fps), "-i", "-",
                    "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
                    "-f", "mp4", tmp]
             proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+            pipe, errs = proc.stdin, proc.stderr
+            assert pipe is not None and errs is not None
             try:
                 last = np.ascontiguousarray(first).tobytes()
-                proc.stdin.write(last)
+                pipe.write(last)
                 for i in frames[1:]:
                     last = np.ascontiguousarray(render(i)).tobytes()
-                    proc.stdin.write(last)
+                    pipe.write(last)
                 for _ in range(2 * fps):  # hold the last frame for two seconds
-                    proc.stdin.write(last)
-                proc.stdin.close()
+                    pipe.write(last)
+                pipe.close()
             except BrokenPipeError:
                 pass
-            err = proc.stderr.read().decode(errors="replace")
+            err = errs.read().decode(errors="replace")
             if proc.wait() != 0:
                 raise RuntimeError(f"{path}: ffmpeg failed: {err.strip()}")
         os.replace(tmp, path)
