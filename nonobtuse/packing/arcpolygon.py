@@ -152,14 +152,22 @@ def split_side(side: Side, t, centre=None):
 
 
 def arc_polygon_area(sides, disks):
-    """Area enclosed by an arc polygon (Green's theorem on segments and arcs)."""
+    """Area enclosed by an arc polygon (Green's theorem on segments and arcs).
+
+    Computed about the polygon's first vertex, so that regions far from the
+    origin lose no digits to cancellation.
+    """
+    x0, y0 = sides[0].start
     total = 0.0
     for s in sides:
+        ax, ay = s.start[0] - x0, s.start[1] - y0
         if s.disk is None:
-            total += s.start[0] * s.end[1] - s.end[0] * s.start[1]
+            bx, by = s.end[0] - x0, s.end[1] - y0
+            total += ax * by - bx * ay
         else:
-            ox, oy, r = disks[s.disk]
-            a0 = math.atan2(s.start[1] - oy, s.start[0] - ox)
+            cx, cy, r = disks[s.disk]
+            ox, oy = cx - x0, cy - y0
+            a0 = math.atan2(s.start[1] - cy, s.start[0] - cx)
             a1 = a0 - s.sweep
             # integral of x dy - y dx along the circle from a0 to a1 (clockwise)
             total += (

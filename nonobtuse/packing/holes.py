@@ -80,6 +80,8 @@ def first_hit(arr: SideArrays, p, n):
         den2 = 2.0 * (rho - (nx * wx + ny * wy))
         rc = np.where(arr.is_arc & (num > 0) & (den2 > 0), num / den2, np.inf)
     r = np.where(seg, rl, rc)
+    fin = np.isfinite(r)
+    r = np.where(fin, r, 0.0)  # placeholders: inf sides are dropped below
     cx = px + r * nx
     cy = py + r * ny
     # touching points, and whether they lie within the side
@@ -89,7 +91,6 @@ def first_hit(arr: SideArrays, p, n):
         dc = np.hypot(cx - arr.centre[:, 0], cy - arr.centre[:, 1])
         tx = np.where(seg, tx, arr.centre[:, 0] + rho * (cx - arr.centre[:, 0]) / dc)
         ty = np.where(seg, ty, arr.centre[:, 1] + rho * (cy - arr.centre[:, 1]) / dc)
-    fin = np.isfinite(r)
     ok = np.zeros(m, bool)
     idx = np.nonzero(fin & seg)[0]
     if len(idx):
@@ -101,7 +102,7 @@ def first_hit(arr: SideArrays, p, n):
     idx = np.nonzero(fin & arr.is_arc)[0]
     if len(idx):
         ok[idx] = arr.in_arc(idx, np.column_stack((tx[idx], ty[idx])))
-    r = np.where(ok, r, np.inf)
+    r = np.where(ok & fin, r, np.inf)
     # a touch at a vertex of the polygon (both sides' ends) would be degenerate
     q = np.vstack((arr.start, arr.end))
     dq = q - np.array(p)

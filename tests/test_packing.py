@@ -1,0 +1,110 @@
+"""Stage 1 (paper Section 3): the disk packing's invariants on every named shape."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from shapes import SHAPES, regions
+
+import nonobtuse
+from nonobtuse.packing.arcpolygon import SideArrays
+
+REL = 1e-12
+
+
+def _scale(region):
+    xmin, ymin, xmax, ymax = region.bounds
+    return max(xmax - xmin, ymax - ymin)
+
+
+def _boundary_distance(points, region):
+    """Distance from each point to the boundary of P (exact enough: shapely in float)."""
+    import shapely
+
+    poly = region.to_shapely()
+    return shapely.distance(poly.boundary, shapely.points(points))
+
+
+def check_packing(region):
+    p = nonobtuse.pack(region)
+    scale = _scale(region)
+    tol = REL * scale + 64 * 2.2e-16 * np.abs(region.outer).max()
+    disks = p.disks
+    assert disks.shape[1] == 3 and np.all(disks[:, 2] > 0)
+    # every disk lies inside P
+    d = _boundary_distance(disks[:, :2], region)
+    assert np.all(d >= disks[:, 2] - tol), "a disk crosses the boundary of P"
+    assert np.all(region.to_shapely().covers(__import__("shapely").points(disks[:, :2])))
+    # no two disks overlap (the hole connection here records no overlaps)
+    assert p.overlaps.shape == (0, 2)
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(disks[:, :2])
+    pairs = tree.query_pairs(2 * disks[:, 2].max())
+    for i, j in pairs:
+        gap = math.dist(disks[i, :2], disks[j, :2]) - disks[i, 2] - disks[j, 2]
+        assert gap >= -tol, f"disks {i} and {j} overlap by {-gap}"
+    area_regions = 0.0
+    for k, reg in enumerate(p.regions):
+        sides = reg.sides
+        assert 3 <= len(sides) <= 4, "every remainder region has three or four sides"
+        for s, t in zip(sides, sides[1:] + sides[:1], strict=True):
+            assert s.end == t.start, "consecutive sides share their end points"
+        arr = SideArrays(list(sides), disks, p.edge_normal)
+        # every tangency the sides claim holds: the end points lie on each side's circle or line
+        for j, s in enumerate(sides):
+            for q in (s.start, s.end):
+                if s.disk is None:
+                    a = p.edge_start[s.edge]
+                    off = abs((q[0] - a[0]) * arr.normal[j][0] + (q[1] - a[1]) * arr.normal[j][1])
+                else:
+                    off = abs(math.dist(q, disks[s.disk, :2]) - disks[s.disk, 2])
+                assert off <= tol, f"region {k} side {j}: end point off its side by {off}"
+        area_regions += p.region_area(k)
+    total = area_regions + float(np.sum(np.pi * disks[:, 2] ** 2))
+    assert total == pytest.approx(region.area, rel=1e-9), "disk and region areas add up to P"
+    return p
+
+
+@pytest.mark.parametrize("name", sorted(SHAPES))
+def test_named_shapes_pack(name):
+    region = SHAPES[name]()
+    p = check_packing(region)
+    counts = p.counts()
+    n = region.n_vertices
+    reflex_disks = counts.get("disks_reflex", 0)
+    # one disk per convex or straight corner, two per reflex corner, one per point hole
+    assert counts.get("disks_corner", 0) + reflex_disks // 2 == n
+    assert reflex_disks % 2 == 0
+    assert counts.get("disks_point", 0) == len(region.points)
+    # one bridge per hole and point hole
+    assert counts.get("disks_bridge", 0) == len(region.holes) + len(region.points)
+    # Lemma 1: an m-sided arc polygon needs at most m - 4 split disks; here m is at
+    # most 2n + r plus four sides per bridge (and one per point hole's circle), and
+    # each awkward four-sided region split again adds at most one disk per region
+    r = reflex_disks // 2
+    m = 2 * n + r + 5 * (len(region.holes) + len(region.points))
+    assert counts.get("disks_split", 0) <= 2 * max(m - 4, 1)
+
+
+def test_packing_is_deterministic():
+    region = SHAPES["five_holes"]()
+    a, b = nonobtuse.pack(region), nonobtuse.pack(region)
+    assert np.array_equal(a.disks, b.disks)
+    assert [r.sides for r in a.regions] == [r.sides for r in b.regions]
+
+
+def test_pack_does_not_mutate_input():
+    outer = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 2.0], [0.0, 2.0]])
+    before = outer.copy()
+    nonobtuse.pack(outer)
+    assert np.array_equal(outer, before)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(regions())
+def test_random_regions_pack(region):
+    check_packing(region)
