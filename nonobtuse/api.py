@@ -59,6 +59,7 @@ def triangulate(region, *, points=None, recorder=None):
 
 def _merge(parts):
     offs = np.cumsum([0] + [p.n_points for p in parts])
+    toffs = np.cumsum([0] + [p.n_triangles for p in parts])
     return Triangulation(
         np.vstack([p.points for p in parts]),
         np.vstack([p.triangles + o for p, o in zip(parts, offs, strict=False)]),
@@ -66,6 +67,7 @@ def _merge(parts):
         [p.packing for p in parts],
         [p.region for p in parts],
         np.vstack([p.centring_disks for p in parts]),
+        tuple((int(o), int(t)) for o, t in zip(offs[:-1], toffs[:-1], strict=True)),
     )
 
 

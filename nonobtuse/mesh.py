@@ -44,6 +44,8 @@ class Triangulation:
     packing: Any
     region: Any
     centring_disks: np.ndarray
+    #: for a merged MultiPolygon result: (first point, first triangle) of each component
+    parts: tuple[tuple[int, int], ...] = ()
 
     def __post_init__(self):
         for name in ("points", "triangles", "kinds", "centring_disks"):
@@ -66,14 +68,27 @@ class Triangulation:
         return float(self.angles().max())
 
     def verify(self, **kwargs):
-        """The exact certificate of :func:`nonobtuse.verify` for this mesh."""
+        """The exact certificate of :func:`nonobtuse.verify` for this mesh.
+
+        For a merged MultiPolygon result each component is certified on its
+        own and the certificates are combined (valid when all are).
+        """
         from .verify import verify
 
-        return verify(self.region, self.points, self.triangles, **kwargs)
+        if not self.parts:
+            return verify(self.region, self.points, self.triangles, **kwargs)
+        certs = []
+        bounds = list(self.parts) + [(self.n_points, self.n_triangles)]
+        for k, region in enumerate(self.region):
+            (p0, t0), (p1, t1) = bounds[k], bounds[k + 1]
+            certs.append(verify(region, self.points[p0:p1], self.triangles[t0:t1] - p0, **kwargs))
+        return _combine(certs, [t for _, t in self.parts])
 
     def stats(self) -> dict[str, Any]:
         """Sizes and quality: n, triangles, per vertex, Steiner points, largest angle."""
-        n = int(self.packing.vertices.shape[0] + len(self.region.points))
+        packings = self.packing if isinstance(self.packing, list) else [self.packing]
+        regions = self.region if isinstance(self.region, list) else [self.region]
+        n = sum(int(p.vertices.shape[0]) for p in packings) + sum(len(r.points) for r in regions)
         return {
             "n": n,
             "points": self.n_points,
@@ -81,11 +96,70 @@ class Triangulation:
             "triangles": self.n_triangles,
             "triangles_per_vertex": self.n_triangles / max(n, 1),
             "max_angle_deg": float(np.degrees(self.max_angle())),
-            "disks": int(len(self.packing.disks) + len(self.centring_disks)),
+            "disks": sum(len(p.disks) for p in packings) + len(self.centring_disks),
         }
+
+    # -- drawing and export (optional extras, imported on use) -------------
+    def plot(self, ax=None, **kwargs):
+        """Draw the mesh with matplotlib (see :func:`nonobtuse.plotting.plot_triangulation`)."""
+        from .plotting import plot_triangulation
+
+        return plot_triangulation(self, ax=ax, **kwargs)
+
+    def _repr_png_(self):
+        try:
+            from .plotting import png_bytes
+        except ImportError:
+            return None
+        return png_bytes(self)
+
+    def to_meshio(self):
+        """A meshio.Mesh with cell data 'construction' and 'max_angle'."""
+        from .io.writers import to_meshio
+
+        return to_meshio(self)
+
+    def to_pyvista(self):
+        """A pyvista.PolyData with the same cell data."""
+        from .io.writers import to_pyvista
+
+        return to_pyvista(self)
+
+    def write(self, path, **kwargs):
+        """Write to any format of :func:`nonobtuse.io.writers.write_mesh` (by extension)."""
+        from .io.writers import write_mesh
+
+        return write_mesh(self, path, **kwargs)
 
     def __repr__(self) -> str:
         return (
             f"Triangulation({self.n_points} points, {self.n_triangles} triangles, "
             f"max angle {np.degrees(self.max_angle()):.12f} deg)"
         )
+
+
+def _combine(certs, triangle_offsets):
+    """One certificate for several components' certificates."""
+    from dataclasses import replace
+
+    first = certs[0]
+    k = max(range(len(certs)), key=lambda i: certs[i].max_angle)
+    worst = certs[k]
+    return replace(
+        worst,
+        max_angle_triangle=worst.max_angle_triangle + triangle_offsets[k],
+        valid=all(c.valid for c in certs),
+        problems=tuple(f"component {k}: {p}" for k, c in enumerate(certs) for p in c.problems),
+        problem_count=sum(c.problem_count for c in certs),
+        n_points=sum(c.n_points for c in certs),
+        n_triangles=sum(c.n_triangles for c in certs),
+        obtuse_count=sum(c.obtuse_count for c in certs),
+        right_count=sum(c.right_count for c in certs),
+        boundary_offset_max=max(c.boundary_offset_max for c in certs),
+        boundary_offset_ulps=max(c.boundary_offset_ulps for c in certs),
+        area_mesh=sum(c.area_mesh for c in certs),
+        area_region=sum(c.area_region for c in certs),
+        area_exact_equal=all(c.area_exact_equal for c in certs),
+        area_mesh_exact=sum((c.area_mesh_exact for c in certs), first.area_mesh_exact * 0),
+        area_region_exact=sum((c.area_region_exact for c in certs), first.area_region_exact * 0),
+    )

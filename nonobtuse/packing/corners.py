@@ -34,6 +34,8 @@ EDGE_FRACTION = 0.45
 POINT_FRACTION = 0.5
 
 CONVEX, REFLEX, STRAIGHT = 0, 1, 2
+#: convex corners turning less than this are handled as 180-degree corners
+NEAR_STRAIGHT = 1e-7
 
 
 def _exact_turn_sign(p, q, r):
@@ -66,14 +68,20 @@ class CornerFamilies:
         cross = d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0]
         dot = np.einsum("ij,ij->i", d_in, d_out)
         sign = np.sign(cross).astype(int)
+        turn = np.arctan2(cross, dot)
+        theta = math.pi - turn  # interior angle
+        self.theta = theta
         # decide near-collinear corners exactly: a 180-degree corner is special
         unsure = np.nonzero(np.abs(cross) < 1e-9)[0]
         for i in unsure:
             sign[i] = _exact_turn_sign(prev[i], verts[i], nxt[i])
-        turn = np.arctan2(cross, dot)
-        theta = math.pi - turn  # interior angle
-        self.theta = theta
         kind = np.where(sign > 0, CONVEX, np.where(sign < 0, REFLEX, STRAIGHT))
+        # A convex corner that turns by less than NEAR_STRAIGHT radians would put
+        # its tangency points within rounding of the vertex (at distance r * turn / 2)
+        # and make slivers; it is treated as a 180-degree corner instead, the disk
+        # tangent at the vertex along the bisector: both angles there stay
+        # acute and the disk leaves the edges' lines by r * turn^2 / 8 at most.
+        kind = np.where((kind == CONVEX) & (turn < NEAR_STRAIGHT), STRAIGHT, kind)
         # a 360-degree spike cannot occur in a valid region
         self.kind = kind
         b = n_in + n_out
@@ -101,7 +109,7 @@ class CornerFamilies:
         self.g_out[rf] = d_out[rf] / np.tan(q)[:, None]
         self.g_mid[rf] = b[rf] / np.tan(q)[:, None]
         st = kind == STRAIGHT
-        self.a1[st] = n_in[st]
+        self.a1[st] = b[st]
 
     def radius_cap(self):
         """Largest radius keeping each disk's footprint in the nearer part of each edge.

@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 
 from ..geometry.constructions import circumcentre, pole, radical_foot
-from .common import ANGLE_SLACK, HALF_PI, Obj, angle_at, fan, good, midpoint
+from .common import ANGLE_SLACK, HALF_PI, Obj, angle_at, fan, good, midpoint, rounding_slack
 
 
 def augmented_polygon(objs, ts):
@@ -192,7 +192,7 @@ def triangulate_four_sided(objs, ts, on_edge, line_point, *, allow_centring=True
         ("four-sided power fan", power_fan(objs, ts, 0, on_edge)),
         ("four-sided kites", kites(objs, ts, on_edge)),
     ):
-        if tris is not None and (best is None or len(tris) < len(best[0])):
+        if tris is not None and (best is None or _cost(tris) < _cost(best[0])):
             best = (tris, name, ())
     if best is not None or not allow_centring:
         return best if best is not None else (None, None, ())
@@ -214,9 +214,15 @@ def triangulate_four_sided(objs, ts, on_edge, line_point, *, allow_centring=True
         if tr1 is None or tr2 is None:
             continue
         tris = tr1 + tr2
-        if best is None or len(tris) < len(best[0]):
+        if best is None or _cost(tris) < _cost(best[0]):
             best = (tris, "four-sided centring disk", ((c[0], c[1], r),))
     return best if best is not None else (None, None, ())
+
+
+def _cost(tris):
+    """Rank of a candidate triangulation: slivers whose right angles rounding can
+    tip over by more than 1e-11 rad last, then fewest triangles."""
+    return (max(rounding_slack(t) for t in tris) > 1e-11, len(tris))
 
 
 def _centring(ca, cb, line_point):
