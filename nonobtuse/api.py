@@ -49,7 +49,10 @@ def triangulate(region, *, points=None, recorder=None):
     except ImportError:  # pragma: no cover - shapely is a core dependency
         multi = False
     if multi:
-        parts = [triangulate(r, recorder=recorder) for r in regions_from_shapely(region, points=points or ())]
+        parts = [
+            triangulate(r, recorder=recorder)
+            for r in regions_from_shapely(region, points=points or ())
+        ]
         return _merge(parts)
     reg = as_region(region, points=points)
     packing = pack(reg, recorder=recorder)

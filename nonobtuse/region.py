@@ -640,9 +640,11 @@ class Region:
     whose bounding boxes overlap.
     """
 
-    outer: np.ndarray
-    holes: tuple[np.ndarray, ...] = ()
-    points: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+    # Annotated as Any: the constructor takes any coordinate sequences, which
+    # __post_init__ turns into read-only float64 arrays.
+    outer: Any
+    holes: Any = ()
+    points: Any = field(default_factory=lambda: np.empty((0, 2)))
 
     def __post_init__(self) -> None:
         holes_in = self.holes
@@ -936,7 +938,7 @@ def _regions_from_rings(
         face = _innermost(sq, sring, depth, len(seeds))
         removed[face[face >= 0]] = True
     kept = np.flatnonzero(~removed)
-    for k in kept:
+    for k in kept.tolist():
         if parent[k] >= 0 and not removed[parent[k]]:
             raise InvalidRegionError(
                 f"{name(int(k))} lies inside the region with no hole point inside it: "

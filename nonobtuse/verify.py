@@ -64,8 +64,9 @@ covers a region that differs from the input by slivers of that width, so the
 areas cannot agree exactly: ``area_exact_equal`` is then False, but this alone
 does not make the mesh invalid when every offset is within tolerance and the
 area difference is below what those offsets can cause (the sum over the
-off-edge points of distance times edge length) or below ``1e-12`` relative.  ``boundary_offset_max`` (relative
-to the edge length) and ``boundary_offset_ulps`` report the largest offset.
+off-edge points of distance times edge length) or below ``1e-12`` relative.
+``boundary_offset_max`` (relative to the edge length) and
+``boundary_offset_ulps`` report the largest offset.
 
 Cost
 ----

@@ -48,7 +48,9 @@ def test_named_shapes(name):
         assert cert.max_angle_excess <= ANGLE_TOL
 
 
-@pytest.mark.parametrize("uid, region", list(cgshop_instances()), ids=lambda v: v if isinstance(v, str) else "")
+@pytest.mark.parametrize(
+    "uid, region", list(cgshop_instances()), ids=lambda v: v if isinstance(v, str) else ""
+)
 def test_cgshop_instances(uid, region):
     # point sets cost more: each point hole brings a disk and a bridge (five sides)
     mesh, cert = check(region, per_vertex=60.0)
@@ -66,7 +68,9 @@ def test_square_is_exactly_right():
 def test_multipolygon_is_merged():
     from shapely.geometry import MultiPolygon, Polygon
 
-    mp = MultiPolygon([Polygon([(0, 0), (1, 0), (1, 1), (0, 1)]), Polygon([(2, 0), (3, 0), (2.5, 1)])])
+    mp = MultiPolygon(
+        [Polygon([(0, 0), (1, 0), (1, 1), (0, 1)]), Polygon([(2, 0), (3, 0), (2.5, 1)])]
+    )
     mesh = nonobtuse.triangulate(mp)
     assert isinstance(mesh.region, list) and len(mesh.region) == 2
     cert = mesh.verify()

@@ -194,7 +194,7 @@ def _from_cgshop(data: dict[str, Any]) -> Region:
     points = [p for k, p in enumerate(coords) if k not in on_boundary]
     # Every point must be a vertex: a point lying on a boundary edge (point-set
     # instances have such points on the convex hull) becomes a 180-degree vertex.
-    outer, points = _split_boundary_points(outer, points)
+    outer, points = _split_boundary_points(outer, points)  # type: ignore[assignment]
     return Region(outer, points=points)
 
 
@@ -457,4 +457,4 @@ def _from_poly(text: str, path: Path) -> list[Region]:
     if not rings:
         raise _FormatError("the file has no segments, so no region")
     points = [coords[k] for k, nbrs in enumerate(adjacency) if not nbrs]
-    return _regions_from_rings(rings, seeds, points, ids=ring_ids)
+    return _regions_from_rings(rings, seeds, points, ids=ring_ids)  # type: ignore[arg-type]

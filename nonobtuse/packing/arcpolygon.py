@@ -108,7 +108,11 @@ class SideArrays:
             a = self.start[seg]
             ab = self.end[seg] - a
             ax = x - a
-            t = np.clip(np.einsum("ij,ij->i", ax, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300), 0, 1)
+            t = np.clip(
+                np.einsum("ij,ij->i", ax, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300),
+                0,
+                1,
+            )
             out[seg] = np.hypot(*(ax - t[:, None] * ab).T)
         arc = self.is_arc
         if arc.any():
@@ -116,9 +120,7 @@ class SideArrays:
             c = self.centre[idx]
             d = np.hypot(x[0] - c[:, 0], x[1] - c[:, 1])
             inside = self.in_arc(idx, np.broadcast_to(x, (len(idx), 2)))
-            ends = np.minimum(
-                np.hypot(*(x - self.start[idx]).T), np.hypot(*(x - self.end[idx]).T)
-            )
+            ends = np.minimum(np.hypot(*(x - self.start[idx]).T), np.hypot(*(x - self.end[idx]).T))
             out[idx] = np.where(inside, d - self.radius[idx], ends)
         return out
 

@@ -171,7 +171,9 @@ def corner_radii(verts, fam: CornerFamilies, edge_start, edge_end, vertex_edges,
     for a in (fam.a1, fam.a2):
         use = np.ones(len(vi), bool) if a is fam.a1 else fam.kind[vi] == REFLEX
         if use.any():
-            r = first_hit_segments(verts[vi[use]], a[vi[use]], edge_start[ei[use]], edge_end[ei[use]])
+            r = first_hit_segments(
+                verts[vi[use]], a[vi[use]], edge_start[ei[use]], edge_end[ei[use]]
+            )
             np.minimum.at(hit, vi[use], r)
     if len(points):
         ptree = shapely.STRtree(shapely.points(points))

@@ -27,7 +27,7 @@ from .arcpolygon import Side, SideArrays, cw_angle, split_side
 
 def leftmost_point(sides, arr: SideArrays):
     """(index of side, point, inward normal) at the leftmost point of a closed ring."""
-    best = (math.inf, None, None, None)
+    best: tuple = (math.inf, None, None, None)
     for j, s in enumerate(sides):
         if s.disk is not None:
             o = arr.centre[j]
@@ -95,9 +95,9 @@ def first_hit(arr: SideArrays, p, n):
     idx = np.nonzero(fin & seg)[0]
     if len(idx):
         ab = arr.end[idx] - arr.start[idx]
-        s = ((tx[idx] - arr.start[idx, 0]) * ab[:, 0] + (ty[idx] - arr.start[idx, 1]) * ab[:, 1]) / (
-            ab[:, 0] ** 2 + ab[:, 1] ** 2
-        )
+        s = (
+            (tx[idx] - arr.start[idx, 0]) * ab[:, 0] + (ty[idx] - arr.start[idx, 1]) * ab[:, 1]
+        ) / (ab[:, 0] ** 2 + ab[:, 1] ** 2)
         ok[idx] = (s >= 0) & (s <= 1)
     idx = np.nonzero(fin & arr.is_arc)[0]
     if len(idx):
@@ -117,10 +117,11 @@ def first_hit(arr: SideArrays, p, n):
     return j, float(r[j]), (float(tx[j]), float(ty[j]))
 
 
-
-
 def splice(connected, j, t, ring, k, p, disk_index, centre, conn_centre, ring_centre):
-    """New connected polygon after adding the bridge disk between side j (at t) and ring side k (at p)."""
+    """The connected polygon with ``ring`` spliced in through a bridge disk.
+
+    The bridge touches side j of ``connected`` at t and side k of ``ring`` at p.
+    """
     before_t, after_t = split_side(connected[j], t, conn_centre)
     rk = ring[k]
     if rk.disk is not None and rk.start == rk.end and rk.sweep >= 2 * math.pi - 1e-12:

@@ -15,15 +15,13 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConstructionError
-from ..geometry.constructions import point_on_segment
 from ..frames.events import DiskPlaced, RegionClosed, RegionCreated, StageStarted
+from ..geometry.constructions import point_on_segment
 from .arcpolygon import Side, SideArrays, arc_polygon_area, cw_angle
 from .corners import (
     CONVEX,
-    REFLEX,
     STRAIGHT,
     CornerFamilies,
-    corner_disks_arrays,
     corner_radii,
     point_hole_radii,
     shrink_overlaps,
@@ -196,7 +194,12 @@ def _corners(b: _Builder):
     fam = CornerFamilies(verts, verts[b.prev_v], verts[b.next_v])
     vertex_edges = np.column_stack((b.prev_v, np.arange(len(verts))))
     radii = corner_radii(
-        verts, fam, b.edge_start, b.edge_end, vertex_edges, np.asarray(b.region.points, float).reshape(-1, 2)
+        verts,
+        fam,
+        b.edge_start,
+        b.edge_end,
+        vertex_edges,
+        np.asarray(b.region.points, float).reshape(-1, 2),
     )
     radii = shrink_overlaps(verts, fam, radii)
     if not np.all(radii > 0):
@@ -206,7 +209,7 @@ def _corners(b: _Builder):
     around: list[list[Side]] = []
     t_in: list[tuple[float, float]] = []
     t_out: list[tuple[float, float]] = []
-    corner_regions = []
+    corner_regions: list[tuple[int, tuple[Side, ...]]] = []
     for i in range(len(verts)):
         v = (float(verts[i, 0]), float(verts[i, 1]))
         r = radii[i]

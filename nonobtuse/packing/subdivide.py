@@ -209,7 +209,11 @@ def find_split_disk(arr: SideArrays, *, allow_consecutive=False, prefer=None):
             if not allow_consecutive:
                 keep = worst < m
                 tl, centres, radii, worst, sizes = (
-                    tl[keep], centres[keep], radii[keep], worst[keep], sizes[keep]
+                    tl[keep],
+                    centres[keep],
+                    radii[keep],
+                    worst[keep],
+                    sizes[keep],
                 )
             if prefer is None:
                 # Every split of an m-sided polygon into 3- and 4-sided pieces ends

@@ -11,13 +11,13 @@ Points are merged by their exact coordinates.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..errors import ConstructionError
 from ..frames.events import DiskPlaced, RegionClassified, RegionTriangulated, StageStarted
 from ..geometry.constructions import point_on_segment
-import math
-
 from .common import Obj, orient
 from .corner import triangulate_corner
 from .four_sided import _circle_centre, augmented_polygon, triangulate_four_sided

@@ -155,9 +155,15 @@ def kites(objs, ts, on_edge):
                 tris += [(m, tb, c), (m, c, ta)]
             continue
         o = ob.centre
-        if angle_at(o, ta, c) <= HALF_PI + ANGLE_SLACK and angle_at(c, tb, o) <= HALF_PI + ANGLE_SLACK:
+        if (
+            angle_at(o, ta, c) <= HALF_PI + ANGLE_SLACK
+            and angle_at(c, tb, o) <= HALF_PI + ANGLE_SLACK
+        ):
             tris += [(ta, o, c), (o, tb, c)]
-        elif angle_at(ta, o, tb) <= HALF_PI + ANGLE_SLACK and angle_at(tb, c, ta) <= HALF_PI + ANGLE_SLACK:
+        elif (
+            angle_at(ta, o, tb) <= HALF_PI + ANGLE_SLACK
+            and angle_at(tb, c, ta) <= HALF_PI + ANGLE_SLACK
+        ):
             tris += [(ta, o, tb), (ta, tb, c)]
         else:
             m = midpoint(ta, tb)
@@ -172,6 +178,7 @@ def centring_disk(ca: Obj, cb: Obj):
     """
     oa, ra = ca.centre, ca.radius
     ob, rb = cb.centre, cb.radius
+    assert oa is not None and ob is not None
     dx, dy = ob[0] - oa[0], ob[1] - oa[1]
     d = math.hypot(dx, dy)
     r = 0.5 * (d - ra - rb)

@@ -18,7 +18,7 @@ four triangles joining s to R+ are right-angled at the tangency points.
 from __future__ import annotations
 
 from ..geometry.constructions import incentre
-from .common import HALF_PI, ANGLE_SLACK, angle_at, fan, good, midpoint
+from .common import ANGLE_SLACK, HALF_PI, angle_at, fan, good, midpoint
 
 
 def triangulate_three_sided(objs, ts, on_edge):
