@@ -82,12 +82,15 @@ def test_named_shapes_pack(name):
     assert counts.get("disks_point", 0) == len(region.points)
     # one bridge per hole and point hole
     assert counts.get("disks_bridge", 0) == len(region.holes) + len(region.points)
-    # Lemma 1: an m-sided arc polygon needs at most m - 4 split disks; here m is at
-    # most 2n + r plus four sides per bridge (and one per point hole's circle), and
-    # each awkward four-sided region split again adds at most one disk per region
+    # Lemma 1: the m-sided arc polygon A needs at most m - 4 split disks, plus one
+    # for each awkward four-sided region split again for stage 2
+    assert counts.get("disks_split", 0) <= max(p.big_sides - 4, 0) + p.extra_splits
+    # A has 2n + r sides (one arc per corner, two per reflex corner, one straight
+    # side per edge), and four more per bridge (its two arcs, the side it touches
+    # cut in two, and the hole side at its foot cut in two or the point hole's circle)
     r = reflex_disks // 2
-    m = 2 * n + r + 5 * (len(region.holes) + len(region.points))
-    assert counts.get("disks_split", 0) <= 2 * max(m - 4, 1)
+    assert p.big_sides == 2 * n + r + 4 * (len(region.holes) + len(region.points))
+    assert p.extra_splits <= 0.1 * len(p.regions)
 
 
 def test_packing_is_deterministic():

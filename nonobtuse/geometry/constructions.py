@@ -40,6 +40,10 @@ def tangency_residuals(centre, radius, kinds, a, b):
     return res
 
 
+def _det3(a, b, c, d, e, f, g, h, i):
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+
+
 def apollonius(kinds, a, b, guess, *, max_iter=60):
     """Disk tangent to three sides (lines or circles), by Newton from ``guess``.
 
@@ -56,38 +60,38 @@ def apollonius(kinds, a, b, guess, *, max_iter=60):
     on the normal's side and outside each circle, as the region requires.
     """
     x, y, r = (float(v) for v in guess)
-    scale = max(abs(r), 1e-300)
     for _ in range(max_iter):
-        f = np.empty(3)
-        jac = np.empty((3, 3))
+        rows = []
         for k in range(3):
             ak, bk = a[k], b[k]
             if kinds[k] == LINE:
-                f[k] = (x - ak[0]) * bk[0] + (y - ak[1]) * bk[1] - r
-                jac[k] = (bk[0], bk[1], -1.0)
+                nx, ny = float(bk[0]), float(bk[1])
+                f = (x - ak[0]) * nx + (y - ak[1]) * ny - r
             else:
                 dx, dy = x - ak[0], y - ak[1]
                 d = math.hypot(dx, dy)
                 if d == 0.0:
                     return None
-                f[k] = d - bk[0] - r
-                jac[k] = (dx / d, dy / d, -1.0)
-        try:
-            step = np.linalg.solve(jac, f)
-        except np.linalg.LinAlgError:
+                nx, ny = dx / d, dy / d
+                f = d - bk[0] - r
+            rows.append((nx, ny, f))
+        # Newton step: solve J s = f with rows J_k = (nx, ny, -1), by Cramer's rule
+        (a1, b1, f1), (a2, b2, f2), (a3, b3, f3) = rows
+        det = _det3(a1, b1, -1.0, a2, b2, -1.0, a3, b3, -1.0)
+        if det == 0.0 or not math.isfinite(det):
             return None
-        if not np.all(np.isfinite(step)):
+        step = (
+            _det3(f1, b1, -1.0, f2, b2, -1.0, f3, b3, -1.0) / det,
+            _det3(a1, f1, -1.0, a2, f2, -1.0, a3, f3, -1.0) / det,
+            _det3(a1, b1, f1, a2, b2, f2, a3, b3, f3) / det,
+        )
+        if not all(math.isfinite(v) for v in step):
             return None
         x -= step[0]
         y -= step[1]
         r -= step[2]
-        scale = max(abs(r), 1e-300)
-        if abs(step[0]) + abs(step[1]) + abs(step[2]) <= 4e-16 * (abs(x) + abs(y) + scale):
+        if abs(step[0]) + abs(step[1]) + abs(step[2]) <= 4e-16 * (abs(x) + abs(y) + abs(r)):
             break
-    else:
-        # Newton stalls only in rounding noise near a double root; accept it if
-        # the residual is tiny, otherwise report failure.
-        pass
     if not (r > 0.0 and math.isfinite(x) and math.isfinite(y)):
         return None
     res = tangency_residuals((x, y), r, kinds, a, b)

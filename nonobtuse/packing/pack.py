@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -78,6 +78,13 @@ class Packing:
     edge_start: np.ndarray
     edge_end: np.ndarray
     edge_normal: np.ndarray
+    #: stage 2 results already computed while checking regions (region index ->
+    #: (triangles, construction, extra disks)); assembly reuses them
+    constructions: dict = field(default_factory=dict, repr=False)
+    #: number of sides of the arc polygon A once the holes are joined
+    big_sides: int = 0
+    #: split disks added to four-sided regions no stage 2 construction takes
+    extra_splits: int = 0
 
     def augmented(self, i: int) -> np.ndarray:
         """The augmented region R+ of region i: R with the sectors of its arcs.
@@ -137,7 +144,8 @@ class _Builder:
         self.next_id = 0
         self.disks: list[tuple[float, float, float]] = []
         self.kinds: list[str] = []
-        self._disk_array = None
+        # a growing buffer: disk_array is a view of its first len(disks) rows
+        self._buffer = np.zeros((64, 3))
 
     def open_region(self, sides, vertex=-1):
         """Number a new remainder region and report it."""
@@ -155,17 +163,17 @@ class _Builder:
     def add_disk(self, x, y, r, kind, touches=(), pieces=()):
         self.disks.append((float(x), float(y), float(r)))
         self.kinds.append(kind)
-        self._disk_array = None
         k = len(self.disks) - 1
+        if k >= len(self._buffer):
+            self._buffer = np.vstack((self._buffer, np.zeros_like(self._buffer)))
+        self._buffer[k] = self.disks[-1]
         if self.rec is not None:
             self.rec.emit(DiskPlaced(k, kind, self.disks[-1], tuple(touches), tuple(pieces)))
         return k
 
     @property
     def disk_array(self):
-        if self._disk_array is None or len(self._disk_array) != len(self.disks):
-            self._disk_array = np.array(self.disks, dtype=float).reshape(-1, 3)
-        return self._disk_array
+        return self._buffer[: len(self.disks)]
 
     def arrays(self, sides):
         return SideArrays(sides, self.disk_array, self.edge_normal)
@@ -330,12 +338,11 @@ def _admissible(sides):
     return all(s.disk is None or s.sweep < TWO_PI - 1e-9 for s in sides)
 
 
-def _triangulable(b: _Builder, sides) -> bool:
-    """Whether stage 2 has a construction for this final region."""
+def _stage2(b: _Builder, sides):
+    """Stage 2's triangulation of a final region (triangles None if none applies)."""
     from ..triangulation.assemble import triangulate_sides
 
-    tris = triangulate_sides(sides, False, b.disk_array, b.edge_start, b.edge_end, b.edge_normal)[0]
-    return tris is not None
+    return triangulate_sides(sides, False, b.disk_array, b.edge_start, b.edge_end, b.edge_normal)
 
 
 def _awkward_side(sides):
@@ -355,6 +362,7 @@ def _subdivide(b: _Builder, big, big_id):
     three-sided pieces always triangulate and the four-sided one is retried.
     """
     final = []
+    b.extra_splits = 0
     queue = deque([(big, big_id, False)])
     guard = 0
     limit = 100 * (len(b.verts) + len(b.region.points) + 10)
@@ -362,10 +370,12 @@ def _subdivide(b: _Builder, big, big_id):
         sides, rid, forced = queue.popleft()
         prefer = None
         if not forced and _admissible(sides):
-            if len(sides) == 3 or _triangulable(b, sides):
-                final.append((tuple(sides), rid))
+            done = None if len(sides) == 3 else _stage2(b, sides)
+            if done is None or done[0] is not None:
+                final.append((tuple(sides), rid, done))
                 continue
             prefer = _awkward_side(sides)
+            b.extra_splits += 1
         guard += 1
         if guard > limit:
             raise ConstructionError("subdivision does not terminate")
@@ -432,7 +442,11 @@ def pack(region, *, recorder=None) -> Packing:
     regions = [
         RemainderRegion(s, v, k) for (v, s), k in zip(corner_regions, corner_ids, strict=True)
     ]
-    regions += [RemainderRegion(s, -1, k) for s, k in final]
+    constructions = {}
+    for s, k, done in final:
+        if done is not None:
+            constructions[len(regions)] = done
+        regions.append(RemainderRegion(s, -1, k))
     return Packing(
         region=region,
         disks=b.disk_array.copy(),
@@ -443,4 +457,7 @@ def pack(region, *, recorder=None) -> Packing:
         edge_start=b.edge_start.copy(),
         edge_end=b.edge_end.copy(),
         edge_normal=b.edge_normal.copy(),
+        constructions=constructions,
+        big_sides=len(big),
+        extra_splits=b.extra_splits,
     )

@@ -113,7 +113,8 @@ def assemble(packing, *, recorder=None):
     for q, region in enumerate(packing.regions):
         if recorder is not None:
             recorder.emit(RegionClassified(q, region.id, classify(packing, region), region.n_sides))
-        tris, name, disks = triangulate_region(packing, region)
+        done = packing.constructions.get(q)
+        tris, name, disks = done if done is not None else triangulate_region(packing, region)
         if tris is None:
             raise ConstructionError(
                 f"no nonobtuse triangulation found for remainder region {q} "
