@@ -168,9 +168,7 @@ def test_four_sided_uncentred_both_sides(r2, r4):
     objs, ts = four_arcs(1.0, 0.8, 0.3, r2, r4)
     tris, name, extra = triangulate_four_sided(objs, ts, on_x_axis, on_x_axis)
     assert tris is not None
-    # the huge disk's centre lies 1e6 away: its sector's right angles carry that
-    # coordinate's rounding (ulp(1e6) / edge length)
-    certify(objs, ts, tris, tol=1e-10)
+    certify(objs, ts, tris)
 
 
 def test_four_sided_reflex_arc_gets_a_centring_disk():
@@ -215,7 +213,9 @@ def test_near_straight_huge_arc_behaves_like_a_line():
     ts = cycle(objs)
     tris, name, _ = triangulate_four_sided(objs, ts, on_x_axis, on_x_axis)
     assert tris is not None
-    certify(objs, ts, tris)
+    # the huge disk's centre lies 1e6 away: its sector's right angles carry that
+    # coordinate's rounding (ulp(1e6) / edge length)
+    certify(objs, ts, tris, tol=1e-10)
 
 
 # -- the geometry kernel ---------------------------------------------------------
