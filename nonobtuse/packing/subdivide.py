@@ -69,8 +69,9 @@ def _samples(arr: SideArrays, counts):
 
 
 def _initial_counts(arr: SideArrays):
-    arcs = np.ceil(arr.sweep / (math.pi / 8)).astype(int)
-    return np.where(arr.is_arc, np.maximum(arcs, 4), 4)
+    """Few samples to start with (refinement adds more where sides come close)."""
+    arcs = np.ceil(arr.sweep / (math.pi / 4)).astype(int)
+    return np.where(arr.is_arc, np.maximum(arcs, 3), 3)
 
 
 def _refine(arr, counts, pts, lab):
@@ -110,9 +111,12 @@ def piece_sizes(idx, m):
 
 
 def _side_equations(arr: SideArrays, j):
+    # plain floats: the Newton loop runs in Python, where numpy scalars are slow
     if arr.is_arc[j]:
-        return CIRCLE, tuple(arr.centre[j]), (arr.radius[j], 0.0)
-    return LINE, tuple(arr.start[j]), tuple(arr.normal[j])
+        c = arr.centre[j]
+        return CIRCLE, (float(c[0]), float(c[1])), (float(arr.radius[j]), 0.0)
+    a, u = arr.start[j], arr.normal[j]
+    return LINE, (float(a[0]), float(a[1])), (float(u[0]), float(u[1]))
 
 
 def tangency_point(arr: SideArrays, j, x, r):
@@ -244,7 +248,7 @@ def find_split_disk(arr: SideArrays, *, allow_consecutive=False, prefer=None):
                     [e[0] for e in eqs],
                     [e[1] for e in eqs],
                     [e[2] for e in eqs],
-                    (centres[q][0], centres[q][1], radii[q]),
+                    (float(centres[q][0]), float(centres[q][1]), float(radii[q])),
                 )
                 if sol is None:
                     continue
