@@ -29,7 +29,7 @@ def _yaml_dependencies(text: str) -> set[str]:
 def test_environment_yml_names_what_pyproject_names():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     wanted = {_name(r) for r in project["dependencies"]}
-    for extra, reqs in project["optional-dependencies"].items():
+    for reqs in project["optional-dependencies"].values():
         wanted |= {_name(r) for r in reqs if not r.startswith("nonobtuse")}
     listed = _yaml_dependencies((ROOT / "environment.yml").read_text())
     assert "python" in listed
