@@ -42,6 +42,7 @@ STAGE_LABELS = {
     "holes": "hole connection (Sec. 3)",
     "subdivision": "subdivision (Sec. 3, Lemma 1)",
     "triangulation": "triangulation (Sec. 4)",
+    "simplification": "simplification (fewer Steiner points)",
 }
 #: where the paper treats each case of a remainder region
 CASE_LEMMAS = {
@@ -60,6 +61,8 @@ CASE_LEMMAS = {
 SELECT = "#0a47c2"
 #: accepted uploads (nonobtuse.io.read_region decides by the suffix)
 UPLOAD_SUFFIXES = (".geojson", ".json", ".wkt", ".poly")
+#: an event's triangles are outlined in red only up to this many
+MAX_OUTLINED = 2000
 #: the example dropdown's entry for a region that is not a built-in example
 CUSTOM = ""
 
@@ -214,6 +217,67 @@ def _empty_path():
     return Path(np.zeros((0, 2)))
 
 
+class _TriangleLayer:
+    """One mesh's triangles, drawn as prefixes: the first m triangles for any m.
+
+    Triangles only ever grow, so a raster holding the empty axes and the first
+    k triangles (k <= m, the largest kept) is restored and only triangles
+    k .. m - 1 are drawn; a raster is kept every ``spacing`` triangles (at most
+    about 17 of them).  Each construction's triangles form one compound path,
+    cheap to cut and fast to fill.
+    """
+
+    def __init__(self, points, triangles, kinds):
+        from .plotting.draw import CONSTRUCTION_COLOURS, _colour_list
+
+        kinds = np.asarray(kinds, dtype=object)
+        m = len(triangles)
+        verts = points[triangles] if m else np.zeros((0, 3, 2))
+        self.groups = []
+        for name, colour in _colour_list(kinds.tolist(), CONSTRUCTION_COLOURS).items():
+            idx = np.flatnonzero(kinds == name)
+            path = _compound(verts[idx])
+            self.groups.append((idx, path.vertices, path.codes, colour))
+        self.linewidth = 0.4 if m < 2000 else (0.2 if m < 20000 else 0.1)
+        self.spacing = max(500, m // 16)
+        self.rasters: dict[int, Any] = {}
+
+    def artist(self, stop, start=0):
+        """Triangles ``start .. stop - 1``, one path per construction (None if none)."""
+        from matplotlib.collections import PathCollection
+        from matplotlib.path import Path
+
+        paths, faces = [], []
+        for idx, verts, codes, colour in self.groups:
+            a, b = (int(c) for c in np.searchsorted(idx, [start, stop]))
+            if b > a:
+                paths.append(Path(verts[4 * a : 4 * b], codes[4 * a : 4 * b]))
+                faces.append(colour)
+        if not paths:
+            return None
+        return PathCollection(paths, facecolors=faces, edgecolors="#333333",
+                              linewidths=self.linewidth, zorder=2)
+
+    def restore(self, renderer, m):
+        """Put the empty axes and the first ``m`` triangles into the renderer's canvas."""
+        canvas, ax = renderer.canvas, renderer.ax
+        rasters = self.rasters
+        k = max((j for j in rasters if j <= m), default=0)
+        canvas.restore_region(rasters.get(k, renderer._empty))
+        # draw up to the last checkpoint at or below m first, so rasters stay evenly spaced
+        base = (m // self.spacing) * self.spacing
+        for lo, hi in ((k, base), (max(k, base), m)):
+            if hi <= lo:
+                continue
+            art = self.artist(hi, start=lo)
+            if art is not None:
+                ax.add_collection(art, autolim=False)
+                ax.draw_artist(art)
+                art.remove()
+            if hi == base and base not in rasters:
+                rasters[base] = canvas.copy_from_bbox(renderer.figure.bbox)
+
+
 class StepRenderer:
     """Renders states of one history to PNG bytes, incrementally (see module docstring).
 
@@ -231,7 +295,7 @@ class StepRenderer:
         from matplotlib.collections import LineCollection
         from matplotlib.figure import Figure
 
-        from .plotting.draw import CONSTRUCTION_COLOURS, DISK_COLOURS, _colour_list
+        from .plotting.draw import DISK_COLOURS, _colour_list
 
         self.history = history
         self.fast = fast
@@ -268,18 +332,15 @@ class StepRenderer:
             self.ax.add_collection(self._outline, autolim=False)
         self._point_holes = np.vstack(pts) if pts else np.zeros((0, 2))
 
-        # triangles: one compound path per construction, cut to a prefix per step
-        kinds = np.asarray(tri.kinds, dtype=object)
-        colours = _colour_list(kinds.tolist(), CONSTRUCTION_COLOURS)
-        verts = tri.points[tri.triangles] if tri.n_triangles else np.zeros((0, 3, 2))
-        self._tri_groups = []
-        for name, colour in colours.items():
-            idx = np.flatnonzero(kinds == name)
-            path = _compound(verts[idx])
-            self._tri_groups.append((idx, path.vertices, path.codes, colour))
-        self._tri_verts = verts
-        m = tri.n_triangles
-        self._tri_lw = 0.4 if m < 2000 else (0.2 if m < 20000 else 0.1)
+        # triangles: the mesh the events build (stage 2 as assembled), and the final
+        # mesh if a later step changed it; each drawn as prefixes (see _TriangleLayer)
+        meshes = []
+        assembled = getattr(tri, "assembled", None)
+        if assembled is not None:
+            meshes.append(tuple(assembled[:3]))
+        meshes.append((tri.points, tri.triangles, tri.kinds))
+        self._meshes = meshes
+        self._layers: dict[int, _TriangleLayer] = {}
 
         # disks: colours of every disk of the run, prefixes per step
         disk_colours = _colour_list(list(history.disk_kinds), DISK_COLOURS)
@@ -289,16 +350,14 @@ class StepRenderer:
             else np.zeros((0, 4))
         )
         self._region_polys: dict[int, np.ndarray] = {}
-        # rasters of the empty axes plus the first m triangles, by m (0: the empty axes)
-        self._tri_rasters: dict[int, Any] = {}
-        self._raster_spacing = max(500, m // 16)
+        self._empty = None  # raster of the empty axes
 
     def _reset_axes(self):
         ax = self.ax
         lo, hi = self.limits
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
-        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_aspect("equal", adjustable="box")
         ax.set_axis_off()
 
     # -- pieces ----------------------------------------------------------------
@@ -337,21 +396,28 @@ class StepRenderer:
         return PathCollection(paths, facecolors=faces, edgecolors="#555555", linewidths=0.4,
                               alpha=0.85, zorder=1)
 
-    def _triangles_artist(self, m, start=0):
-        """Triangles ``start .. m - 1`` of the final mesh, one path per construction."""
-        from matplotlib.collections import PathCollection
-        from matplotlib.path import Path
+    def layer(self, state) -> _TriangleLayer:
+        """The triangle layer whose mesh ``state.triangles`` is a prefix of."""
+        tris = state.triangles
+        found = [
+            k for k, mesh in enumerate(self._meshes)
+            if len(tris) <= len(mesh[1])
+            and (len(tris) == 0 or tris is mesh[1] or np.may_share_memory(tris, mesh[1]))
+        ]
+        if not found:
+            # not a prefix of a known mesh: a layer of its own, not kept
+            return _TriangleLayer(state.points, tris, state.kinds)
+        k = found[0]
+        if k not in self._layers:
+            self._layers[k] = _TriangleLayer(*self._meshes[k])
+        return self._layers[k]
 
-        paths, faces = [], []
-        for idx, verts, codes, colour in self._tri_groups:
-            a, b = (int(c) for c in np.searchsorted(idx, [start, m]))
-            if b > a:
-                paths.append(Path(verts[4 * a : 4 * b], codes[4 * a : 4 * b]))
-                faces.append(colour)
-        if not paths:
-            return None
-        return PathCollection(paths, facecolors=faces, edgecolors="#333333",
-                              linewidths=self._tri_lw, zorder=2)
+    @property
+    def event_layer(self) -> _TriangleLayer:
+        """The layer of the mesh the events build (RegionTable's triangle slices)."""
+        if 0 not in self._layers:
+            self._layers[0] = _TriangleLayer(*self._meshes[0])
+        return self._layers[0]
 
     def _disks_artist(self, k, alpha, edge=None, lw=0.6, indices=None):
         from matplotlib.collections import EllipseCollection
@@ -370,6 +436,7 @@ class StepRenderer:
 
     def _focus_overlays(self, state):
         """Red outlines: what the latest event did (as plotting.draw's highlight)."""
+        from matplotlib.collections import PathCollection
         from matplotlib.patches import Circle, PathPatch
 
         from .plotting.draw import HIGHLIGHT
@@ -384,9 +451,12 @@ class StepRenderer:
                 out.append(PathPatch(_compound(poly, [len(poly)]), fc="none", ec=HIGHLIGHT,
                                      lw=2.0, zorder=6))
         ft = state.focus_triangles
-        if ft.stop > ft.start:
-            out.append(PathPatch(_compound(self._tri_verts[ft]), fc="none", ec=HIGHLIGHT,
-                                 lw=1.2, zorder=6))
+        # an event that changed the whole mesh (a simplification) is not outlined triangle by
+        # triangle: it would hide the mesh and cost seconds to stroke
+        if 0 < ft.stop - ft.start <= MAX_OUTLINED:
+            verts = state.points[state.triangles[ft]]
+            out.append(PathCollection([_compound(verts)], facecolors="none",
+                                      edgecolors=HIGHLIGHT, linewidths=1.2, zorder=6))
         return out
 
     def _selection_overlays(self, state, selected, table):
@@ -402,8 +472,9 @@ class StepRenderer:
                 out.append(self._disks_artist(0, 1.0, edge=SELECT, lw=1.8, indices=disks))
             a, b = int(table.tri_start[selected]), int(table.tri_stop[selected])
             b = min(b, len(state.triangles))
-            if b > a:
-                out.append(PathCollection([_compound(self._tri_verts[a:b])],
+            # the table indexes the mesh the events build: not the final one if it was changed
+            if b > a and self.layer(state) is self.event_layer:
+                out.append(PathCollection([_compound(state.points[state.triangles[a:b]])],
                                           facecolors=[(0.04, 0.28, 0.76, 0.35)],
                                           edgecolors=SELECT, linewidths=1.0, zorder=7))
             poly = self.region_polygons([region])[0]
@@ -436,7 +507,7 @@ class StepRenderer:
 
         ax, fig = self.ax, self.figure
         m = len(state.triangles)
-        self._restore_triangles(m)
+        self._restore_triangles(state)
         # regions after triangles: open regions and triangulated R+ have disjoint interiors
         artists = [
             self._regions_artist(state),
@@ -467,34 +538,13 @@ class StepRenderer:
             if a is not None and a is not self._outline:
                 a.remove()
 
-    def _restore_triangles(self, m):
-        """Put the empty axes and triangles 0 .. m - 1 into the canvas.
-
-        Triangles only ever grow, so a raster holding the first k triangles
-        (k <= m, the largest kept) is restored and only triangles k .. m - 1
-        are drawn; a new raster is kept every ``_raster_spacing`` triangles.
-        """
-        canvas, ax = self.canvas, self.ax
-        rasters = self._tri_rasters
-        if not rasters:
+    def _restore_triangles(self, state):
+        """Put the empty axes and the state's triangles into the canvas."""
+        canvas = self.canvas
+        if self._empty is None:
             canvas.draw()
-            rasters[0] = canvas.copy_from_bbox(self.figure.bbox)
-        k = max(j for j in rasters if j <= m)
-        canvas.restore_region(rasters[k])
-        if m == k:
-            return
-        # draw from the last checkpoint at or below m, so that rasters stay evenly spaced
-        base = (m // self._raster_spacing) * self._raster_spacing
-        for lo, hi in ((k, base), (max(k, base), m)):
-            if hi <= lo:
-                continue
-            art = self._triangles_artist(hi, start=lo)
-            if art is not None:
-                ax.add_collection(art, autolim=False)
-                ax.draw_artist(art)
-                art.remove()
-            if hi == base and base not in rasters:
-                rasters[base] = canvas.copy_from_bbox(self.figure.bbox)
+            self._empty = canvas.copy_from_bbox(self.figure.bbox)
+        self.layer(state).restore(self, len(state.triangles))
 
     def _render_full(self, state, selected, table):
         from matplotlib.collections import Collection

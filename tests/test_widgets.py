@@ -167,8 +167,11 @@ def test_region_table_matches_the_history():
         if t.constructions[rid]:
             s = h[int(t.resolved[rid])]
             assert s.focus_triangles == slice(int(t.tri_start[rid]), int(t.tri_stop[rid]))
-            assert set(h.triangulation.kinds[s.focus_triangles]) == {t.constructions[rid]}
-    assert int((t.tri_stop - t.tri_start).sum()) == h.triangulation.n_triangles
+            assert set(s.kinds[s.focus_triangles]) == {t.constructions[rid]}
+    # the events build the mesh as stage 2 assembles it (before any later simplification)
+    assembled = getattr(h.triangulation, "assembled", None)
+    n = h.triangulation.n_triangles if assembled is None else len(assembled[1])
+    assert int((t.tri_stop - t.tri_start).sum()) == n
     assert set(t.cases) - {"to split"} <= set(CASE_LEMMAS)
 
 
