@@ -9,7 +9,7 @@ from .packing import pack
 from .triangulation import assemble
 
 
-def triangulate(region, *, points=None, recorder=None):
+def triangulate(region, *, points=None, recorder=None, simplify=True):
     """Nonobtuse triangulation of a polygonal region with O(n) triangles.
 
     The algorithm of Bern, Mitchell and Ruppert: stage 1 packs the region with
@@ -26,6 +26,10 @@ def triangulate(region, *, points=None, recorder=None):
     points : optional extra point holes (isolated interior points that must be
         mesh vertices), added to the region's own.
     recorder : optional event recorder (see :mod:`nonobtuse.frames`).
+    simplify : remove the Steiner points whose stars can be retriangulated
+        without them, nonobtuse (:mod:`nonobtuse.triangulation.simplify`);
+        about 10% fewer triangles.  The mesh before that step is kept in
+        ``Triangulation.assembled``.
 
     Returns
     -------
@@ -57,7 +61,22 @@ def triangulate(region, *, points=None, recorder=None):
     reg = as_region(region, points=points)
     packing = pack(reg, recorder=recorder)
     pts, tris, kinds, extra = assemble(packing, recorder=recorder)
-    return Triangulation(pts, tris, kinds, packing, reg, extra)
+    assembled = None
+    if simplify:
+        from .frames.events import MeshSimplified, StageStarted
+        from .triangulation.simplify import simplify as remove_steiner_points
+
+        assembled = (pts, tris, kinds)
+        if recorder is not None:
+            recorder.emit(StageStarted("simplification"))
+        protected = np.zeros(len(pts), bool)
+        protected[: reg.n_vertices + len(reg.points)] = True
+        pts, tris, kinds = remove_steiner_points(pts, tris, kinds, protected)
+        if recorder is not None:
+            recorder.emit(
+                MeshSimplified(len(assembled[0]) - len(pts), len(assembled[1]) - len(tris))
+            )
+    return Triangulation(pts, tris, kinds, packing, reg, extra, assembled=assembled)
 
 
 def _merge(parts):
@@ -71,6 +90,19 @@ def _merge(parts):
         [p.region for p in parts],
         np.vstack([p.centring_disks for p in parts]),
         tuple((int(o), int(t)) for o, t in zip(offs[:-1], toffs[:-1], strict=True)),
+        assembled=_merge_assembled(parts),
+    )
+
+
+def _merge_assembled(parts):
+    if all(p.assembled is None for p in parts):
+        return None
+    pre = [p.assembled or (p.points, p.triangles, p.kinds) for p in parts]
+    offs = np.cumsum([0] + [len(a[0]) for a in pre])
+    return (
+        np.vstack([a[0] for a in pre]),
+        np.vstack([a[1] + o for a, o in zip(pre, offs, strict=False)]),
+        np.concatenate([a[2] for a in pre]),
     )
 
 

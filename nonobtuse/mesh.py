@@ -46,6 +46,9 @@ class Triangulation:
     centring_disks: np.ndarray
     #: for a merged MultiPolygon result: (first point, first triangle) of each component
     parts: tuple[tuple[int, int], ...] = ()
+    #: (points, triangles, kinds) as stage 2 assembled them, before Steiner points
+    #: were removed (None when ``triangulate(simplify=False)``)
+    assembled: tuple | None = None
 
     def __post_init__(self):
         for name in ("points", "triangles", "kinds", "centring_disks"):

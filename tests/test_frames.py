@@ -12,6 +12,7 @@ from nonobtuse import examples
 from nonobtuse.frames import (
     DiskPlaced,
     ListRecorder,
+    MeshSimplified,
     RegionClassified,
     RegionClosed,
     RegionCreated,
@@ -53,12 +54,19 @@ def test_new_points_rebuild_the_points_array():
     tri_rec = ListRecorder()
     region = examples.get("holes")
     tri = certified(nonobtuse.triangulate(region, recorder=tri_rec))
+    # the stage 2 events build the assembled mesh; MeshSimplified then removes points
+    points, triangles, _ = tri.assembled
+    assert nonobtuse.verify(tri.region, points, triangles).valid
     base = np.vstack([tri.packing.vertices, np.asarray(tri.region.points).reshape(-1, 2)])
     new = [p for e in tri_rec.events if isinstance(e, RegionTriangulated) for p in e.new_points]
     rebuilt = np.vstack([base, np.asarray(new, float).reshape(-1, 2)])
-    np.testing.assert_array_equal(rebuilt, tri.points)
+    np.testing.assert_array_equal(rebuilt, points)
     tris = [t for e in tri_rec.events if isinstance(e, RegionTriangulated) for t in e.triangles]
-    np.testing.assert_array_equal(np.asarray(tris), tri.triangles)
+    np.testing.assert_array_equal(np.asarray(tris), triangles)
+    done = [e for e in tri_rec.events if isinstance(e, MeshSimplified)]
+    assert len(done) == 1
+    assert done[0].points == len(points) - tri.n_points
+    assert done[0].triangles == len(triangles) - tri.n_triangles
 
 
 def test_event_counts_match_packing_and_mesh(history):
@@ -73,7 +81,7 @@ def test_event_counts_match_packing_and_mesh(history):
     classified = [e for e in ev if isinstance(e, RegionClassified)]
     triangulated = [e for e in ev if isinstance(e, RegionTriangulated)]
     assert len(classified) == len(triangulated) == len(tri.packing.regions)
-    assert sum(len(e.triangles) for e in triangulated) == tri.n_triangles
+    assert sum(len(e.triangles) for e in triangulated) == len(tri.assembled[1])
     created = sum(isinstance(e, RegionCreated) for e in ev)
     closed = sum(isinstance(e, RegionClosed) for e in ev)
     assert created - closed == len(tri.packing.regions)
@@ -101,8 +109,9 @@ def test_states_grow_monotonically(history):
         assert isinstance(s, State)
         if prev is not None:
             assert len(s.disks) >= len(prev.disks)
-            assert len(s.points) >= len(prev.points)
-            assert len(s.triangles) >= len(prev.triangles)
+            if not isinstance(s.event, MeshSimplified):  # the one step that removes points
+                assert len(s.points) >= len(prev.points)
+                assert len(s.triangles) >= len(prev.triangles)
             assert STAGES.index(s.stage) >= STAGES.index(prev.stage)
         if len(s.triangles):
             assert s.triangles.max() < len(s.points)
@@ -150,7 +159,7 @@ def test_multipolygon_history():
     for pk, reg in zip(tri.packing, tri.region, strict=True):
         sub = nonobtuse.triangulate(reg)
         certified(sub)
-        np.testing.assert_array_equal(tri.points[offs: offs + sub.n_points], sub.points)
+        np.testing.assert_array_equal(tri.points[offs : offs + sub.n_points], sub.points)
         offs += sub.n_points
         assert len(pk.disks) == len(sub.packing.disks)
     assert h[-1].triangles is tri.triangles

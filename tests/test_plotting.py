@@ -102,7 +102,7 @@ def test_sampled_arcs_do_not_repeat_end_points(holes_history):
 
 
 def test_big_mesh_draws_quickly():
-    a = np.linspace(0, 2 * np.pi, 340, endpoint=False)
+    a = np.linspace(0, 2 * np.pi, 380, endpoint=False)
     r = 10 + 1.5 * np.sin(7 * a) + 0.8 * np.cos(13 * a + 0.3)
     ring = np.round(np.column_stack([r * np.cos(a), r * np.sin(a)]), 3)
     tri = certified(nonobtuse.triangulate(ring))
@@ -134,8 +134,9 @@ def test_draw_rejects_bad_arguments(holes_history):
 
 
 def test_animate_gif(square_history, tmp_path):
-    out = plotting.animate(square_history, tmp_path / "steps.gif", fps=5, max_frames=6,
-                           progress=False)
+    out = plotting.animate(
+        square_history, tmp_path / "steps.gif", fps=5, max_frames=6, progress=False
+    )
     im = PIL.open(out)
     assert im.n_frames == 6
     assert sorted(p.name for p in tmp_path.iterdir()) == ["steps.gif"]
@@ -163,10 +164,13 @@ def test_missing_matplotlib_says_how_to_install(monkeypatch, holes_history):
 
 
 def test_import_is_light():
-    code = ("import sys, nonobtuse, nonobtuse.plotting, nonobtuse.frames.history, "
-            "nonobtuse.io.writers, nonobtuse.examples, nonobtuse.cli; "
-            "print(sorted(m for m in ('matplotlib', 'pyvista', 'meshio', 'PIL') "
-            "if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         cwd=ROOT, check=True)
+    code = (
+        "import sys, nonobtuse, nonobtuse.plotting, nonobtuse.frames.history, "
+        "nonobtuse.io.writers, nonobtuse.examples, nonobtuse.cli; "
+        "print(sorted(m for m in ('matplotlib', 'pyvista', 'meshio', 'PIL') "
+        "if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
+    )
     assert out.stdout.strip() == "[]"

@@ -87,6 +87,18 @@ class RegionTriangulated(Event):
     new_points: tuple[tuple[float, float], ...] = field(repr=False, default=())
 
 
+@dataclass(frozen=True)
+class MeshSimplified(Event):
+    """Steiner points whose stars retriangulate without them were removed.
+
+    After this event the mesh is the final one; ``points`` and ``triangles``
+    count what was removed.
+    """
+
+    points: int
+    triangles: int
+
+
 class NullRecorder:
     """Records nothing."""
 

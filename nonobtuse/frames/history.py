@@ -37,6 +37,7 @@ from .events import (
     DiskPlaced,
     Event,
     ListRecorder,
+    MeshSimplified,
     RegionClassified,
     RegionClosed,
     RegionCreated,
@@ -44,7 +45,7 @@ from .events import (
     StageStarted,
 )
 
-STAGES = ("corners", "holes", "subdivision", "triangulation")
+STAGES = ("corners", "holes", "subdivision", "triangulation", "simplification")
 DISK_KINDS = ("corner", "reflex", "point", "bridge", "split", "centring")
 #: the cases of Section 4, in the order of the paper (RegionClassified.case)
 CASES = (
@@ -270,7 +271,16 @@ class History:
         ids_by_index: dict[int, int] = {}
         stage = 0
         n_p = n_t = 0
+        # the events build the mesh as stage 2 assembled it; a final
+        # MeshSimplified event switches to the simplified mesh
+        pre_points, pre_tris, pre_kinds = (
+            tri.assembled if tri.assembled is not None else (tri.points, tri.triangles, tri.kinds)
+        )
+        self._pre = (pre_points, pre_tris, pre_kinds)
+        self._simplified_at = n_events
         for i, e in enumerate(events):
+            if isinstance(e, MeshSimplified):
+                self._simplified_at = i  # the last one: states from it on are final
             if isinstance(e, StageStarted):
                 if e.stage == "corners":
                     # a new component of a MultiPolygon (or the only one)
@@ -330,16 +340,16 @@ class History:
             stage_of[i] = stage
 
         # the events must reproduce the final arrays exactly
-        ok_pts = n_p == tri.n_points
+        ok_pts = n_p == len(pre_points)
         if ok_pts and new_points:
-            mask = np.ones(tri.n_points, bool)
+            mask = np.ones(len(pre_points), bool)
             offs = 0
             for b, extra in zip(base, comp_new, strict=False):
                 mask[offs : offs + b] = False
                 offs += b + extra
-            ok_pts = np.array_equal(np.asarray(new_points, float), tri.points[mask])
+            ok_pts = np.array_equal(np.asarray(new_points, float), pre_points[mask])
         triangles = np.vstack(tri_blocks) if tri_blocks else np.zeros((0, 3), np.int64)
-        if not ok_pts or not np.array_equal(triangles, tri.triangles):
+        if not ok_pts or not np.array_equal(triangles, pre_tris):
             raise ConstructionError("the recorded events do not reproduce the triangulation")
 
         self.disks = np.asarray(disks, float).reshape(-1, 3)
@@ -358,8 +368,12 @@ class History:
         self._case_counts = np.cumsum(case_events, axis=0)
         self._focus_disk = focus_disk
         self._focus_region = focus_region
-        if tri.n_triangles:
-            self._max_angle = np.maximum.accumulate(tri.angles().max(axis=1))
+        if len(pre_tris):
+            from ..mesh import triangle_angles
+
+            self._max_angle = np.maximum.accumulate(
+                triangle_angles(pre_points, pre_tris).max(axis=1)
+            )
         else:
             self._max_angle = np.zeros(0)
 
@@ -382,17 +396,25 @@ class History:
             raise IndexError(f"event {i} out of range: the history has {n} events")
         tri = self.triangulation
         k, npts, m = int(self._n_disks[i]), int(self._n_points[i]), int(self._n_tris[i])
+        final = i >= self._simplified_at
+        mesh_points, mesh_tris, mesh_kinds = (
+            (tri.points, tri.triangles, tri.kinds) if final else self._pre
+        )
+        if final:
+            npts, m = tri.n_points, tri.n_triangles
         live = np.flatnonzero((self._created <= i) & (self._closed > i))
         regions = {int(g): self._regions[g] for g in live}
         cases = {int(g): self._case_of[g] for g in live}
-        m_prev = int(self._n_tris[i - 1]) if i > 0 else 0
+        m_prev = 0 if final else int(self._n_tris[i - 1]) if i > 0 else 0
         counters = {
             "disks": _nonzero(DISK_KINDS, self._disk_counts[i]),
             "regions": _nonzero(CASES, self._case_counts[i]),
             "open_regions": len(regions),
             "points": npts,
             "triangles": m,
-            "max_angle": float(self._max_angle[m - 1]) if m else math.nan,
+            "max_angle": (
+                tri.max_angle() if final else float(self._max_angle[m - 1]) if m else math.nan
+            ),
         }
         fr = int(self._focus_region[i])
         return State(
@@ -403,9 +425,9 @@ class History:
             disk_kinds=self.disk_kinds[:k],
             regions=regions,
             cases=cases,
-            points=_prefix(tri.points, npts),
-            triangles=_prefix(tri.triangles, m),
-            kinds=_prefix(tri.kinds, m),
+            points=_prefix(mesh_points, npts),
+            triangles=_prefix(mesh_tris, m),
+            kinds=_prefix(mesh_kinds, m),
             counters=counters,
             region=tri.region,
             focus_disk=int(self._focus_disk[i]),

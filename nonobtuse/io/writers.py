@@ -49,6 +49,7 @@ CONSTRUCTION_CODES = {
     "four-sided power fan": 5,
     "four-sided kites": 6,
     "four-sided centring disk": 7,
+    "simplified": 8,
 }
 #: meshio formats whose writers store cell data of ours (the others get the bare mesh)
 _CELL_DATA_FORMATS = {"gmsh", "gmsh22", "vtk", "vtu", "xdmf", "hmf", "med", "tecplot"}

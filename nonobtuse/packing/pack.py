@@ -142,6 +142,7 @@ class _Builder:
         d = d / np.hypot(*d.T)[:, None]
         self.edge_normal = np.column_stack((-d[:, 1], d[:, 0]))
         self.next_id = 0
+        self.extra_splits = 0
         self.disks: list[tuple[float, float, float]] = []
         self.kinds: list[str] = []
         # a growing buffer: disk_array is a view of its first len(disks) rows

@@ -50,6 +50,7 @@ CONSTRUCTION_COLOURS = {
     "four-sided power fan": "#fffea3",
     "four-sided kites": "#ffd27f",
     "four-sided centring disk": "#ff9f9b",
+    "simplified": "#b9f2f0",
 }
 _SPARE_COLOURS = ("#debb9b", "#fab0e4", "#b9f2f0", "#cfcfcf", "#e6e6a8", "#c2d6a4")
 #: bins of the largest angle of a triangle, in degrees, for color_by="angle"
