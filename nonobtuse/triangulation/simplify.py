@@ -80,8 +80,11 @@ def _triangulate_star(corners):
     return solve(0, d - 1)
 
 
-def simplify(points, triangles, kinds, protected):
+def simplify(points, triangles, kinds, protected, *, passes=2):
     """Remove Steiner points whose stars retriangulate without them.
+
+    Repeats the sweep over the points (a removal changes its neighbours' stars)
+    up to ``passes`` times, or until a sweep removes nothing.
 
     Parameters
     ----------
@@ -94,6 +97,18 @@ def simplify(points, triangles, kinds, protected):
         The simplified mesh; kept points keep their order (so input vertices
         stay first), new triangles are labelled :data:`SIMPLIFIED`.
     """
+    protected = np.asarray(protected, bool)
+    for _ in range(passes):
+        before = len(triangles)
+        points, triangles, kinds, keep = _sweep(points, triangles, kinds, protected)
+        protected = protected[keep]
+        if len(triangles) == before:
+            break
+    return points, triangles, kinds
+
+
+def _sweep(points, triangles, kinds, protected):
+    """One pass of :func:`simplify`; also returns the mask of kept points."""
     pts = [(float(x), float(y)) for x, y in points]
     tris = [tuple(int(v) for v in t) for t in triangles]
     labels = list(kinds)
@@ -158,11 +173,12 @@ def simplify(points, triangles, kinds, protected):
     used = np.zeros(len(pts), bool)
     for k in keep:
         used[list(tris[k])] = True
-    used |= np.asarray(protected, bool)
+    used |= protected
     new_index = np.cumsum(used) - 1
     out_tris = new_index[np.array([tris[k] for k in keep], dtype=np.int64).reshape(-1, 3)]
     return (
         np.asarray(points, dtype=np.float64)[used],
         out_tris.astype(np.int64),
         np.array([labels[k] for k in keep], dtype=object),
+        used,
     )
