@@ -255,8 +255,9 @@ class _TriangleLayer:
                 faces.append(colour)
         if not paths:
             return None
-        return PathCollection(paths, facecolors=faces, edgecolors="#333333",
-                              linewidths=self.linewidth, zorder=2)
+        return PathCollection(
+            paths, facecolors=faces, edgecolors="#333333", linewidths=self.linewidth, zorder=2
+        )
 
     def restore(self, renderer, m):
         """Put the empty axes and the first ``m`` triangles into the renderer's canvas."""
@@ -393,14 +394,16 @@ class StepRenderer:
             lengths = [len(p) for p in group]
             paths.append(_compound(np.vstack(group), lengths))
             faces.append(colour)
-        return PathCollection(paths, facecolors=faces, edgecolors="#555555", linewidths=0.4,
-                              alpha=0.85, zorder=1)
+        return PathCollection(
+            paths, facecolors=faces, edgecolors="#555555", linewidths=0.4, alpha=0.85, zorder=1
+        )
 
     def layer(self, state) -> _TriangleLayer:
         """The triangle layer whose mesh ``state.triangles`` is a prefix of."""
         tris = state.triangles
         found = [
-            k for k, mesh in enumerate(self._meshes)
+            k
+            for k, mesh in enumerate(self._meshes)
             if len(tris) <= len(mesh[1])
             and (len(tris) == 0 or tris is mesh[1] or np.may_share_memory(tris, mesh[1]))
         ]
@@ -428,10 +431,17 @@ class StepRenderer:
         rgba = self._disk_rgba[:k] if indices is None else self._disk_rgba[indices]
         face = "none" if edge is not None else rgba
         return EllipseCollection(
-            2 * d[:, 2], 2 * d[:, 2], np.zeros(len(d)), units="xy",
-            offsets=d[:, :2], offset_transform=self.ax.transData,
-            facecolors=face, edgecolors=rgba if edge is None else edge,
-            linewidths=lw, alpha=alpha, zorder=3,
+            2 * d[:, 2],
+            2 * d[:, 2],
+            np.zeros(len(d)),
+            units="xy",
+            offsets=d[:, :2],
+            offset_transform=self.ax.transData,
+            facecolors=face,
+            edgecolors=rgba if edge is None else edge,
+            linewidths=lw,
+            alpha=alpha,
+            zorder=3,
         )
 
     def _focus_overlays(self, state):
@@ -448,15 +458,25 @@ class StepRenderer:
         if state.focus_region is not None:
             poly = self.region_polygons([state.focus_region])[0]
             if len(poly):
-                out.append(PathPatch(_compound(poly, [len(poly)]), fc="none", ec=HIGHLIGHT,
-                                     lw=2.0, zorder=6))
+                out.append(
+                    PathPatch(
+                        _compound(poly, [len(poly)]), fc="none", ec=HIGHLIGHT, lw=2.0, zorder=6
+                    )
+                )
         ft = state.focus_triangles
         # an event that changed the whole mesh (a simplification) is not outlined triangle by
         # triangle: it would hide the mesh and cost seconds to stroke
         if 0 < ft.stop - ft.start <= MAX_OUTLINED:
             verts = state.points[state.triangles[ft]]
-            out.append(PathCollection([_compound(verts)], facecolors="none",
-                                      edgecolors=HIGHLIGHT, linewidths=1.2, zorder=6))
+            out.append(
+                PathCollection(
+                    [_compound(verts)],
+                    facecolors="none",
+                    edgecolors=HIGHLIGHT,
+                    linewidths=1.2,
+                    zorder=6,
+                )
+            )
         return out
 
     def _selection_overlays(self, state, selected, table):
@@ -474,22 +494,40 @@ class StepRenderer:
             b = min(b, len(state.triangles))
             # the table indexes the mesh the events build: not the final one if it was changed
             if b > a and self.layer(state) is self.event_layer:
-                out.append(PathCollection([_compound(state.points[state.triangles[a:b]])],
-                                          facecolors=[(0.04, 0.28, 0.76, 0.35)],
-                                          edgecolors=SELECT, linewidths=1.0, zorder=7))
+                out.append(
+                    PathCollection(
+                        [_compound(state.points[state.triangles[a:b]])],
+                        facecolors=[(0.04, 0.28, 0.76, 0.35)],
+                        edgecolors=SELECT,
+                        linewidths=1.0,
+                        zorder=7,
+                    )
+                )
             poly = self.region_polygons([region])[0]
             if len(poly):
-                out.append(PathPatch(_compound(poly, [len(poly)]), fc="none", ec=SELECT,
-                                     lw=2.5, ls="--", zorder=7))
+                out.append(
+                    PathPatch(
+                        _compound(poly, [len(poly)]),
+                        fc="none",
+                        ec=SELECT,
+                        lw=2.5,
+                        ls="--",
+                        zorder=7,
+                    )
+                )
         return out
 
     def _caption(self, state):
         c = state.counters
-        angle = "" if math.isnan(c["max_angle"]) else (
-            f"   largest angle {math.degrees(c['max_angle']):.4f}\u00b0"
+        angle = (
+            ""
+            if math.isnan(c["max_angle"])
+            else (f"   largest angle {math.degrees(c['max_angle']):.4f}\u00b0")
         )
-        return (f"step {state.index} / {len(self.history) - 1}   {state.stage}   "
-                f"{len(state.disks)} disks   {c['triangles']} triangles{angle}")
+        return (
+            f"step {state.index} / {len(self.history) - 1}   {state.stage}   "
+            f"{len(state.disks)} disks   {c['triangles']} triangles{angle}"
+        )
 
     # -- rendering -------------------------------------------------------------
     def render(self, state, selected: int | None = None, table: RegionTable | None = None) -> bytes:
@@ -526,12 +564,26 @@ class StepRenderer:
                     ax.add_patch(a)
             ax.draw_artist(a)
         if len(self._point_holes):
-            (marks,) = ax.plot(self._point_holes[:, 0], self._point_holes[:, 1], "k+", ms=6,
-                               zorder=5, scalex=False, scaley=False)
+            (marks,) = ax.plot(
+                self._point_holes[:, 0],
+                self._point_holes[:, 1],
+                "k+",
+                ms=6,
+                zorder=5,
+                scalex=False,
+                scaley=False,
+            )
             ax.draw_artist(marks)
             marks.remove()
-        text = fig.text(0.01, 1.0 - 0.02, self._caption(state), ha="left", va="top",
-                        fontsize=8, family="monospace")
+        text = fig.text(
+            0.01,
+            1.0 - 0.02,
+            self._caption(state),
+            ha="left",
+            va="top",
+            fontsize=8,
+            family="monospace",
+        )
         fig.draw_artist(text)
         text.remove()
         for a in artists:
@@ -562,8 +614,15 @@ class StepRenderer:
                 ax.add_patch(a)
         for t in list(self.figure.texts):
             t.remove()
-        self.figure.text(0.01, 1.0 - 0.02, self._caption(state), ha="left", va="top",
-                         fontsize=8, family="monospace")
+        self.figure.text(
+            0.01,
+            1.0 - 0.02,
+            self._caption(state),
+            ha="left",
+            va="top",
+            fontsize=8,
+            family="monospace",
+        )
         self.canvas.draw()
 
     def _png(self) -> bytes:
@@ -571,8 +630,9 @@ class StepRenderer:
 
         rgba = np.asarray(self.canvas.buffer_rgba())
         buf = io.BytesIO()
-        Image.fromarray(np.ascontiguousarray(rgba[..., :3])).save(buf, format="png",
-                                                                   compress_level=3)
+        Image.fromarray(np.ascontiguousarray(rgba[..., :3])).save(
+            buf, format="png", compress_level=3
+        )
         return buf.getvalue()
 
 
@@ -582,8 +642,10 @@ class StepRenderer:
 
 
 def _swatch(colour: str) -> str:
-    return (f'<span style="display:inline-block;width:0.9em;height:0.9em;background:{colour};'
-            f'border:1px solid #555;margin-right:0.3em;vertical-align:middle"></span>')
+    return (
+        f'<span style="display:inline-block;width:0.9em;height:0.9em;background:{colour};'
+        f'border:1px solid #555;margin-right:0.3em;vertical-align:middle"></span>'
+    )
 
 
 class Explorer:
@@ -626,8 +688,9 @@ class Explorer:
     'triangulation'
     """
 
-    def __init__(self, history_or_region=None, *, example: str = "fig11", width: int = 640,
-                 fast: bool = True):
+    def __init__(
+        self, history_or_region=None, *, example: str = "fig11", width: int = 640, fast: bool = True
+    ):
         widgets = _require()
         from . import examples
 
@@ -639,36 +702,52 @@ class Explorer:
         self.render_seconds = 0.0
         names = examples.names()
 
-        self.example = widgets.Dropdown(options=names, description="example",
-                                        layout=widgets.Layout(width="220px"))
-        self.upload = widgets.FileUpload(accept=",".join(UPLOAD_SUFFIXES), multiple=False,
-                                         description="upload region")
-        self.play = widgets.Play(value=0, min=0, max=1, step=1, interval=120,
-                                 description="play", show_repeat=False)
-        self.prev_button = widgets.Button(description="\u25c0 step", tooltip="previous step",
-                                          layout=widgets.Layout(width="80px"))
-        self.next_button = widgets.Button(description="step \u25b6", tooltip="next step",
-                                          layout=widgets.Layout(width="80px"))
-        self.slider = widgets.IntSlider(value=0, min=0, max=1, description="step",
-                                        continuous_update=True,
-                                        layout=widgets.Layout(width="420px"))
-        self.stage = widgets.Dropdown(options=[], description="stage",
-                                      layout=widgets.Layout(width="330px"))
-        self.region_select = widgets.Dropdown(options=[("none", -1)], value=-1,
-                                              description="region",
-                                              layout=widgets.Layout(width="330px"))
+        self.example = widgets.Dropdown(
+            options=names, description="example", layout=widgets.Layout(width="220px")
+        )
+        self.upload = widgets.FileUpload(
+            accept=",".join(UPLOAD_SUFFIXES), multiple=False, description="upload region"
+        )
+        self.play = widgets.Play(
+            value=0, min=0, max=1, step=1, interval=120, description="play", show_repeat=False
+        )
+        self.prev_button = widgets.Button(
+            description="\u25c0 step", tooltip="previous step", layout=widgets.Layout(width="80px")
+        )
+        self.next_button = widgets.Button(
+            description="step \u25b6", tooltip="next step", layout=widgets.Layout(width="80px")
+        )
+        self.slider = widgets.IntSlider(
+            value=0,
+            min=0,
+            max=1,
+            description="step",
+            continuous_update=True,
+            layout=widgets.Layout(width="420px"),
+        )
+        self.stage = widgets.Dropdown(
+            options=[], description="stage", layout=widgets.Layout(width="330px")
+        )
+        self.region_select = widgets.Dropdown(
+            options=[("none", -1)],
+            value=-1,
+            description="region",
+            layout=widgets.Layout(width="330px"),
+        )
         self.counters = widgets.HTML()
         self.image = widgets.Image(format="png")
         self.message = widgets.HTML()
         self._link = widgets.link((self.play, "value"), (self.slider, "value"))
 
-        self.widget = widgets.VBox([
-            widgets.HBox([self.example, self.upload]),
-            widgets.HBox([self.play, self.prev_button, self.next_button, self.slider]),
-            widgets.HBox([self.stage, self.region_select]),
-            widgets.HBox([self.image, self.counters]),
-            self.message,
-        ])
+        self.widget = widgets.VBox(
+            [
+                widgets.HBox([self.example, self.upload]),
+                widgets.HBox([self.play, self.prev_button, self.next_button, self.slider]),
+                widgets.HBox([self.stage, self.region_select]),
+                widgets.HBox([self.image, self.counters]),
+                self.message,
+            ]
+        )
 
         self.slider.observe(self._on_step, names="value")
         self.stage.observe(self._on_stage, names="value")
@@ -694,8 +773,11 @@ class Explorer:
         """
         from .frames.history import History, steps
 
-        history = (history_or_region if isinstance(history_or_region, History)
-                   else steps(history_or_region))
+        history = (
+            history_or_region
+            if isinstance(history_or_region, History)
+            else steps(history_or_region)
+        )
         self.history = history
         self.regions = RegionTable.from_history(history)
         self.renderer = StepRenderer(history, width=self._width, fast=self._fast)
@@ -799,8 +881,10 @@ class Explorer:
         try:
             self.load_file(name, bytes(item["content"]))
         except Exception as exc:  # noqa: BLE001 - shown to the user, not swallowed silently
-            self.message.value = (f'<span style="color:#b00">could not use {html.escape(name)}: '
-                                  f"{html.escape(str(exc))}</span>")
+            self.message.value = (
+                f'<span style="color:#b00">could not use {html.escape(name)}: '
+                f"{html.escape(str(exc))}</span>"
+            )
         finally:
             # cleared, so that choosing the same file again is a change
             self.upload.value = ()
@@ -846,15 +930,21 @@ class Explorer:
             "<b>disks</b> (" + str(len(state.disks)) + ")",
         ]
         for kind, count in c["disks"].items():
-            rows.append(f"&nbsp;&nbsp;{_swatch(DISK_COLOURS.get(kind, '#ccc'))}{esc(kind)}: "
-                        f"{count}")
+            rows.append(
+                f"&nbsp;&nbsp;{_swatch(DISK_COLOURS.get(kind, '#ccc'))}{esc(kind)}: {count}"
+            )
         rows.append(f"<b>regions</b>: {c['open_regions']} open; classified so far:")
         for case, count in c["regions"].items():
-            rows.append(f"&nbsp;&nbsp;{_swatch(CASE_COLOURS.get(case, '#ccc'))}{esc(case)}: "
-                        f"{count}")
-        angle = "\u2013" if math.isnan(c["max_angle"]) else (
-            f"{math.degrees(c['max_angle']):.6f}\u00b0"
-            + (" (\u2264 90\u00b0)" if c["max_angle"] <= math.pi / 2 + 1e-12 else " (obtuse!)")
+            rows.append(
+                f"&nbsp;&nbsp;{_swatch(CASE_COLOURS.get(case, '#ccc'))}{esc(case)}: {count}"
+            )
+        angle = (
+            "\u2013"
+            if math.isnan(c["max_angle"])
+            else (
+                f"{math.degrees(c['max_angle']):.6f}\u00b0"
+                + (" (\u2264 90\u00b0)" if c["max_angle"] <= math.pi / 2 + 1e-12 else " (obtuse!)")
+            )
         )
         rows.append(f"<b>triangles</b>: {c['triangles']} &nbsp; <b>points</b>: {c['points']}")
         rows.append(f"<b>largest angle so far</b>: {angle}")
@@ -863,19 +953,25 @@ class Explorer:
             t = self.regions
             case = t.cases[rid]
             region = t.region(self.history, rid)
-            rows.append(f'<hr style="margin:4px 0"><b style="color:{SELECT}">region {rid}</b>: '
-                        f"{esc(case)}, {region.n_sides} sides")
+            rows.append(
+                f'<hr style="margin:4px 0"><b style="color:{SELECT}">region {rid}</b>: '
+                f"{esc(case)}, {region.n_sides} sides"
+            )
             rows.append(f"<i>{esc(CASE_LEMMAS.get(case, ''))}</i>")
             rows.append(f"created at step {int(t.created[rid])}")
             if t.resolved[rid] >= 0:
                 if t.constructions[rid]:
                     n = int(t.tri_stop[rid] - t.tri_start[rid])
-                    rows.append(f"triangulated at step {int(t.resolved[rid])}: {n} triangles "
-                                f"({esc(t.constructions[rid])})")
+                    rows.append(
+                        f"triangulated at step {int(t.resolved[rid])}: {n} triangles "
+                        f"({esc(t.constructions[rid])})"
+                    )
                 else:
                     rows.append(f"split at step {int(t.resolved[rid])}")
-        return ('<div style="font-family:sans-serif;font-size:12px;line-height:1.45;'
-                'padding-left:8px;min-width:260px">' + "<br>".join(rows) + "</div>")
+        return (
+            '<div style="font-family:sans-serif;font-size:12px;line-height:1.45;'
+            'padding-left:8px;min-width:260px">' + "<br>".join(rows) + "</div>"
+        )
 
     # -- display ---------------------------------------------------------------
     def _ipython_display_(self):

@@ -40,8 +40,11 @@ def build(name: str, cells: list[tuple[str, str]]):
     import nbformat
 
     nb = nbformat.v4.new_notebook()
-    nb.metadata["kernelspec"] = {"display_name": "Python 3", "language": "python",
-                                 "name": "python3"}
+    nb.metadata["kernelspec"] = {
+        "display_name": "Python 3",
+        "language": "python",
+        "name": "python3",
+    }
     nb.metadata["language_info"] = {"name": "python"}
     for kind, source in cells:
         if kind == "md":
@@ -84,8 +87,9 @@ def make(path: Path) -> float:
     nb = build(name, parse_cells(path.read_text(encoding="utf-8")))
     os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
     t0 = time.perf_counter()
-    NotebookClient(nb, timeout=300, kernel_name="python3",
-                   resources={"metadata": {"path": str(HERE)}}).execute()
+    NotebookClient(
+        nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(HERE)}}
+    ).execute()
     seconds = time.perf_counter() - t0
     for cell in nb.cells:
         for out in cell.get("outputs", []):

@@ -97,9 +97,21 @@ def voila_url(request):
     out = log.open("w")
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONUNBUFFERED="1")
     proc = subprocess.Popen(
-        [sys.executable, "-m", "voila", str(APP), f"--port={port}", "--no-browser",
-         "--Voila.ip=127.0.0.1", "--show_tracebacks=True"],
-        cwd=ROOT, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=env,
+        [
+            sys.executable,
+            "-m",
+            "voila",
+            str(APP),
+            f"--port={port}",
+            "--no-browser",
+            "--Voila.ip=127.0.0.1",
+            "--show_tracebacks=True",
+        ],
+        cwd=ROOT,
+        stdout=out,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        env=env,
     )
 
     def stop():
@@ -154,7 +166,8 @@ def test_explorer_app_steps_in_chromium(chromium, playwright_api, voila_url):
             )
             page.wait_for_function(
                 "src => document.querySelector('img.widget-image').src !== src",
-                arg=before_src, timeout=60_000,
+                arg=before_src,
+                timeout=60_000,
             )
             after_text = counters_text(page)
             assert after_text != before_text

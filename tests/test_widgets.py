@@ -197,8 +197,13 @@ def test_a_given_history_and_an_uploaded_file():
     assert ex.example.value == ""  # "(your region)"
     wkt = b"POLYGON ((0 0, 3 0, 3 2, 0 2, 0 0), (1 0.5, 2 0.5, 2 1.5, 1 1.5, 1 0.5))"
     ex.upload.value = (
-        {"name": "frame.wkt", "type": "text/plain", "size": len(wkt), "content": memoryview(wkt),
-         "last_modified": datetime.now(UTC)},
+        {
+            "name": "frame.wkt",
+            "type": "text/plain",
+            "size": len(wkt),
+            "content": memoryview(wkt),
+            "last_modified": datetime.now(UTC),
+        },
     )
     assert ex.history is not h
     assert len(ex.history.region.holes) == 1
@@ -209,8 +214,13 @@ def test_a_given_history_and_an_uploaded_file():
     # a broken file leaves the history and says why
     before = ex.history
     ex.upload.value = (
-        {"name": "bad.wkt", "type": "text/plain", "size": 3, "content": memoryview(b"POLYGON (("),
-         "last_modified": datetime.now(UTC)},
+        {
+            "name": "bad.wkt",
+            "type": "text/plain",
+            "size": 3,
+            "content": memoryview(b"POLYGON (("),
+            "last_modified": datetime.now(UTC),
+        },
     )
     assert ex.history is before
     assert "could not use bad.wkt" in ex.message.value
