@@ -9,7 +9,11 @@ Each notebook is built from the cell lists in ``notebooks/_cells/``, run
 top to bottom headless with nbclient, and saved with every output stripped
 except those of cells whose first line is ``# NBVAL_CHECK_OUTPUT`` (what
 ``pytest --nbval-lax notebooks/`` compares).  Rerun this after a change to
-the algorithm moves a checked number.
+the algorithm moves a checked number.  While others edit the working tree,
+run it against the committed code instead::
+
+    git archive HEAD | tar -x -C /tmp/base   # an empty /tmp/base
+    PYTHONPATH=/tmp/base python notebooks/make_notebooks.py
 """
 
 from __future__ import annotations
