@@ -89,7 +89,9 @@ def test_named_shapes_pack(name):
     # side per edge), and four more per bridge (its two arcs, the side it touches
     # cut in two, and the hole side at its foot cut in two or the point hole's circle)
     r = reflex_disks // 2
-    assert p.big_sides == 2 * n + r + 4 * (len(region.holes) + len(region.points))
+    # (an edge whose two corner disks touch has no straight side in A)
+    sides = 2 * n + r + 4 * (len(region.holes) + len(region.points)) - p.touching_edges
+    assert p.big_sides == sides
     assert p.extra_splits <= 0.1 * len(p.regions)
 
 

@@ -30,6 +30,8 @@ import shapely
 HIT_FRACTION = 0.5
 #: tangency points stay within this fraction of each incident edge
 EDGE_FRACTION = 0.45
+#: corner disks may grow to this many times their capped radius to touch a neighbour
+GROW_LIMIT = 4.0
 #: fraction of the clearance used for point-hole disks
 POINT_FRACTION = 0.5
 
@@ -158,10 +160,17 @@ def first_hit_points(v, a, q):
 
 
 def corner_radii(verts, fam: CornerFamilies, edge_start, edge_end, vertex_edges, points):
-    """Radius of the corner disk(s) at every vertex (see the module docstring)."""
+    """Radius of the corner disk(s) at every vertex (see the module docstring).
+
+    Returns (radii, largest): the radii capped to the nearer part of each
+    edge, and the largest radius each vertex could take (a fraction of its
+    first hit) if its neighbours allow it.
+    """
     n = len(verts)
     cap = fam.radius_cap()
-    reach = cap * (np.maximum(np.hypot(*fam.a1.T), np.hypot(*fam.a2.T)) + 1.0)
+    # features within this distance of a vertex can be touched by its disks up
+    # to radius GROW_LIMIT * cap: the first hit is complete up to there
+    reach = GROW_LIMIT * cap * (np.maximum(np.hypot(*fam.a1.T), np.hypot(*fam.a2.T)) + 1.0)
     segs = shapely.linestrings(np.stack((edge_start, edge_end), axis=1))
     tree = shapely.STRtree(segs)
     vi, ei = tree.query(shapely.points(verts), predicate="dwithin", distance=reach)
@@ -183,11 +192,14 @@ def corner_radii(verts, fam: CornerFamilies, edge_start, edge_end, vertex_edges,
             if use.any():
                 r = first_hit_points(verts[vj[use]], a[vj[use]], points[pj[use]])
                 np.minimum.at(hit, vj[use], r)
-    return np.minimum(HIT_FRACTION * hit, cap)
+    return np.minimum(HIT_FRACTION * hit, cap), np.minimum(HIT_FRACTION * hit, GROW_LIMIT * cap)
 
 
-def shrink_overlaps(verts, fam: CornerFamilies, radii):
-    """Shrink corner disks of different vertices that overlap (one pass)."""
+def shrink_overlaps(verts, fam: CornerFamilies, radii, touching=None, next_v=None):
+    """Shrink corner disks of different vertices that overlap (one pass).
+
+    Pairs on an edge flagged in ``touching`` are tangent on purpose and kept.
+    """
     centres, rad, owner = corner_disks_arrays(verts, fam, radii)
     # boxes a little larger than the disks, so that touching disks are found
     grow = rad * (1 + 1e-6) + 1e-15 * np.abs(centres).max(axis=1)
@@ -197,6 +209,16 @@ def shrink_overlaps(verts, fam: CornerFamilies, radii):
     tree = shapely.STRtree(boxes)
     i, j = tree.query(boxes, predicate="intersects")
     keep = (i < j) & (owner[i] != owner[j])
+    if touching is not None and touching.any():
+        out_disk = np.arange(len(verts))
+        rf = np.nonzero(fam.kind == REFLEX)[0]
+        out_disk[rf] = len(verts) + np.arange(len(rf))
+        e = np.nonzero(touching)[0]
+        tangent = set(zip(out_disk[e].tolist(), next_v[e].tolist(), strict=True))
+        tangent |= {(b, a) for a, b in tangent}
+        keep &= np.array(
+            [(x, y) not in tangent for x, y in zip(i.tolist(), j.tolist(), strict=True)], bool
+        )
     i, j = i[keep], j[keep]
     d = np.hypot(*(centres[i] - centres[j]).T)
     # near-tangency counts too: two disks must keep a visible gap
@@ -262,3 +284,114 @@ def point_hole_radii(points, edge_start, edge_end, disk_centres, disk_radii):
         gap = np.hypot(*(points[pi] - disk_centres[di]).T) - disk_radii[di]
         np.minimum.at(clearance, pi, gap)
     return POINT_FRACTION * clearance
+
+
+def _edge_direction(fam: CornerFamilies, i, out: bool):
+    """Centre offset (per unit radius) of vertex i's disk tangent to its out (or in) edge."""
+    if fam.kind[i] == REFLEX and out:
+        return fam.a2[i]
+    return fam.a1[i]
+
+
+def _smallest_positive_root(a, b, c):
+    """Smallest positive root of a x^2 + 2 b x + c = 0 (or None)."""
+    if abs(a) < 1e-14 * (abs(b) + abs(c)):
+        return -c / (2 * b) if b != 0 and -c / (2 * b) > 0 else None
+    disc = b * b - a * c
+    if disc < 0:
+        return None
+    sq = math.sqrt(disc)
+    roots = [
+        x for x in ((-b - sq) / a, (-b + sq) / a, c / (-b - sq) if b + sq != 0 else -1) if x > 0
+    ]
+    return min(roots) if roots else None
+
+
+def tighten_edges(verts, fam: CornerFamilies, radii, largest, next_v, prev_v, points=None):
+    """Grow corner disks so that the two disks at the ends of an edge touch.
+
+    The paper's implementation uses maximal radii "to reduce output size by a
+    constant factor"; here is why it pays.  Subdividing an m-sided arc
+    polygon into three- and four-sided regions always leaves m - 3
+    four-sided regions (each split adds one disk, two regions and six sides),
+    and the big remainder region gets one straight side per edge of P.  When
+    the disks at both ends of an edge touch, that straight side becomes a
+    small three-sided region (four triangles) and the big polygon loses a
+    side: one four-sided region (8 to 16 triangles) fewer.
+
+    Greedy over the edges: a vertex whose disk already touches a neighbour is
+    locked; the smaller disk of an edge (or its free one) grows up to the
+    first-hit bound ``largest`` until it touches the other, never overlapping the disk at the
+    vertex's other edge, and never enclosing a vertex of P or a point hole in
+    the pocket between the edge and the two disks (that pocket becomes a
+    region of its own).  Returns (radii, touching) where ``touching[e]`` says
+    whether the disks at both ends of edge e (from vertex e) touch.
+    """
+    radii = radii.copy()
+    n = len(verts)
+    others = verts if points is None or len(points) == 0 else np.vstack((verts, points))
+    tree = shapely.STRtree(shapely.points(others))
+
+    g_in = np.hypot(*fam.g_in.T)
+    g_out = np.hypot(*fam.g_out.T)
+
+    def footprints_ordered(i, r):
+        """On both edges of vertex i, its tangency point stays before the neighbour's.
+
+        A disk grown past its neighbour's tangency point would jump over the
+        neighbour's disk, leaving it inside i's corner region.
+        """
+        p, q = prev_v[i], next_v[i]
+        ok_in = r * g_in[i] + radii[p] * g_out[p] < (1 - 1e-9) * fam.len_in[i]
+        ok_out = r * g_out[i] + radii[q] * g_in[q] < (1 - 1e-9) * fam.len_out[i]
+        return bool(ok_in and ok_out)
+
+    def pocket_empty(a, b, ra, rb):
+        """No vertex or point hole in the quadrilateral holding the pocket."""
+        quad = shapely.Polygon([centre(a, True, ra), verts[a], verts[b], centre(b, False, rb)])
+        if not quad.is_valid:
+            return False
+        hits = tree.query(quad, predicate="intersects")
+        return all(h in (a, b) for h in hits.tolist())
+
+    locked = np.zeros(n, bool)
+    touching = np.zeros(n, bool)
+
+    def centre(i, out, r):
+        return verts[i] + r * _edge_direction(fam, i, out)
+
+    def clear_of_other_side(i, r, skip_out):
+        """Vertex i's disk(s) at radius r stay off the disk across its other edge."""
+        if skip_out:
+            j, c_i, c_j = prev_v[i], centre(i, False, r), centre(prev_v[i], True, radii[prev_v[i]])
+        else:
+            j, c_i, c_j = next_v[i], centre(i, True, r), centre(next_v[i], False, radii[next_v[i]])
+        return math.dist(c_i, c_j) >= (r + radii[j]) * (1 + 1e-6)
+
+    for a in range(n):
+        b = next_v[a]
+        if a == b or locked[a] and locked[b]:
+            continue
+        # only one disk grows, the smaller or the free one: a common factor would
+        # put the tangency point on the symmetry axis of a symmetric input,
+        # where the medial axis meets it, and later split disks would be degenerate
+        if locked[a]:
+            fixed, free = a, b
+        elif locked[b]:
+            fixed, free = b, a
+        else:
+            fixed, free = (b, a) if radii[a] <= radii[b] else (a, b)
+        cf = centre(fixed, fixed == a, radii[fixed])
+        af = _edge_direction(fam, free, free == a)
+        w = verts[free] - cf
+        r = _smallest_positive_root(af @ af - 1.0, af @ w - radii[fixed], w @ w - radii[fixed] ** 2)
+        if r is None or r > largest[free] or r < radii[free]:
+            continue
+        if not clear_of_other_side(free, r, free == a) or not footprints_ordered(free, r):
+            continue
+        if not pocket_empty(a, b, r if free == a else radii[a], r if free == b else radii[b]):
+            continue
+        radii[free] = r
+        locked[a] = locked[b] = True
+        touching[a] = True
+    return radii, touching

@@ -9,22 +9,24 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from ..errors import ConstructionError
 from ..frames.events import DiskPlaced, RegionClosed, RegionCreated, StageStarted
-from ..geometry.constructions import point_on_segment
+from ..geometry.constructions import point_on_segment, tangency_point_circles
 from .arcpolygon import Side, SideArrays, arc_polygon_area, cw_angle
 from .corners import (
     CONVEX,
+    REFLEX,
     STRAIGHT,
     CornerFamilies,
     corner_radii,
     point_hole_radii,
     shrink_overlaps,
+    tighten_edges,
 )
 from .holes import first_hit, leftmost_point, splice
 from .subdivide import find_split_disk, piece_sizes, split_polygon
@@ -85,6 +87,8 @@ class Packing:
     big_sides: int = 0
     #: split disks added to four-sided regions no stage 2 construction takes
     extra_splits: int = 0
+    #: edges of P whose two corner disks touch (each a small three-sided region)
+    touching_edges: int = 0
 
     def augmented(self, i: int) -> np.ndarray:
         """The augmented region R+ of region i: R with the sectors of its arcs.
@@ -120,8 +124,9 @@ class Packing:
 class _Builder:
     """Mutable state while packing: disks, edges, rings."""
 
-    def __init__(self, region, recorder):
+    def __init__(self, region, recorder, tighten=True):
         self.region = region
+        self.tighten = tighten
         self.rec = recorder
         rings = [np.asarray(region.outer, float)] + [np.asarray(h, float) for h in region.holes]
         self.ring_of = np.concatenate([np.full(len(r), k) for k, r in enumerate(rings)])
@@ -202,15 +207,14 @@ def _corners(b: _Builder):
     verts = b.verts
     fam = CornerFamilies(verts, verts[b.prev_v], verts[b.next_v])
     vertex_edges = np.column_stack((b.prev_v, np.arange(len(verts))))
-    radii = corner_radii(
-        verts,
-        fam,
-        b.edge_start,
-        b.edge_end,
-        vertex_edges,
-        np.asarray(b.region.points, float).reshape(-1, 2),
-    )
+    points = np.asarray(b.region.points, float).reshape(-1, 2)
+    radii, largest = corner_radii(verts, fam, b.edge_start, b.edge_end, vertex_edges, points)
     radii = shrink_overlaps(verts, fam, radii)
+    touching = np.zeros(len(verts), bool)
+    if b.tighten:
+        radii, touching = tighten_edges(verts, fam, radii, largest, b.next_v, b.prev_v, points)
+        radii = shrink_overlaps(verts, fam, radii, touching, b.next_v)
+        touching = _still_touching(verts, fam, radii, touching, b.next_v)
     if not np.all(radii > 0):
         bad = int(np.argmin(radii))
         raise ConstructionError(f"corner disk at vertex {bad} has no room")
@@ -277,15 +281,48 @@ def _corners(b: _Builder):
                     ),
                 )
             )
+    # where the disks at both ends of an edge touch, the straight side between
+    # them becomes a small three-sided region of its own
+    edge_regions = []
+    for i in np.nonzero(touching)[0].tolist():
+        j = int(b.next_v[i])
+        d_i, d_j = around[i][-1], around[j][0]
+        o_i, o_j = b.centre(d_i), b.centre(d_j)
+        r_i, r_j = b.disk_array[d_i.disk, 2], b.disk_array[d_j.disk, 2]
+        tau = tangency_point_circles(o_i, r_i, o_j, r_j)
+        cut_i = cw_angle(o_i, tau, t_out[i])
+        cut_j = cw_angle(o_j, t_in[j], tau)
+        around[i][-1] = replace(d_i, end=tau, sweep=d_i.sweep - cut_i)
+        d_j = around[j][0]
+        around[j][0] = replace(d_j, start=tau, sweep=d_j.sweep - cut_j)
+        edge_regions.append(
+            (
+                Side(None, int(i), t_out[i], t_in[j]),
+                Side(d_j.disk, -1, t_in[j], tau, cut_j),
+                Side(d_i.disk, -1, tau, t_out[i], cut_i),
+            )
+        )
     rings = []
     for a, z in b.ring_slices:
         ring: list[Side] = []
         for i in range(a, z):
             ring.extend(around[i])
-            j = int(b.next_v[i])
-            ring.append(Side(None, i, t_out[i], t_in[j]))
+            if not touching[i]:
+                ring.append(Side(None, i, t_out[i], t_in[int(b.next_v[i])]))
         rings.append(ring)
-    return rings, corner_regions, fam, radii
+    return rings, corner_regions, edge_regions
+
+
+def _still_touching(verts, fam, radii, touching, next_v):
+    """Which flagged edges still have their two disks tangent (to rounding)."""
+    out = touching.copy()
+    for a in np.nonzero(touching)[0]:
+        bv = next_v[a]
+        ca = verts[a] + radii[a] * (fam.a2[a] if fam.kind[a] == REFLEX else fam.a1[a])
+        cb = verts[bv] + radii[bv] * fam.a1[bv]
+        gap = math.dist(ca, cb) - radii[a] - radii[bv]
+        out[a] = abs(gap) <= 1e-12 * (radii[a] + radii[bv])
+    return out
 
 
 def _point_holes(b: _Builder):
@@ -401,7 +438,7 @@ def _describe(s: Side):
     return f"disk {s.disk}" if s.disk is not None else f"edge {s.edge}"
 
 
-def pack(region, *, recorder=None) -> Packing:
+def pack(region, *, recorder=None, tighten=True) -> Packing:
     """Stage 1 of the algorithm: pack ``region`` with disks (paper Section 3).
 
     Parameters
@@ -421,11 +458,12 @@ def pack(region, *, recorder=None) -> Packing:
     from ..region import as_region
 
     region = as_region(region)
-    b = _Builder(region, recorder)
+    b = _Builder(region, recorder, tighten)
     if recorder is not None:
         recorder.emit(StageStarted("corners"))
-    rings, corner_regions, _, _ = _corners(b)
+    rings, corner_regions, edge_regions = _corners(b)
     corner_ids = [b.open_region(sides, v) for v, sides in corner_regions]
+    edge_ids = [b.open_region(sides) for sides in edge_regions]
     point_rings = _point_holes(b)
     ring_ids = [b.open_region(r) for r in rings + point_rings]
     if recorder is not None:
@@ -443,6 +481,7 @@ def pack(region, *, recorder=None) -> Packing:
     regions = [
         RemainderRegion(s, v, k) for (v, s), k in zip(corner_regions, corner_ids, strict=True)
     ]
+    regions += [RemainderRegion(s, -1, k) for s, k in zip(edge_regions, edge_ids, strict=True)]
     constructions = {}
     for s, k, done in final:
         if done is not None:
@@ -461,4 +500,5 @@ def pack(region, *, recorder=None) -> Packing:
         constructions=constructions,
         big_sides=len(big),
         extra_splits=b.extra_splits,
+        touching_edges=len(edge_regions),
     )
