@@ -15,6 +15,11 @@ dependencies:
   - nbval>=0.10
   - voila>=0.5
   - meshio>=5.3
+  - h5py>=3
+  - ipykernel>=6
+  - nbformat>=5.7
+  - nbclient>=0.7
+  - playwright>=1.40
   - pytest>=7
   - hypothesis>=6.80
   - ruff>=0.4
