@@ -59,9 +59,10 @@ def leftmost_point(sides, arr: SideArrays):
     return best[1], best[2], best[3]
 
 
-def first_hit(arr: SideArrays, p, n):
+def first_hit(arr: SideArrays, p, n, active=None):
     """First side touched by the disk tangent at p with inward normal n as it grows.
 
+    ``active`` (optional mask) leaves out sides no longer in the polygon.
     Returns (side index, radius, touching point).
     """
     px, py = p
@@ -103,8 +104,14 @@ def first_hit(arr: SideArrays, p, n):
     if len(idx):
         ok[idx] = arr.in_arc(idx, np.column_stack((tx[idx], ty[idx])))
     r = np.where(ok & fin, r, np.inf)
+    if active is not None:
+        r = np.where(active, r, np.inf)
     # a touch at a vertex of the polygon (both sides' ends) would be degenerate
-    q = np.vstack((arr.start, arr.end))
+    q = (
+        np.vstack((arr.start, arr.end))
+        if active is None
+        else np.vstack((arr.start[active], arr.end[active]))
+    )
     dq = q - np.array(p)
     proj = dq[:, 0] * nx + dq[:, 1] * ny
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -117,12 +124,97 @@ def first_hit(arr: SideArrays, p, n):
     return j, float(r[j]), (float(tx[j]), float(ty[j]))
 
 
-def splice(connected, j, t, ring, k, p, disk_index, centre, conn_centre, ring_centre):
-    """The connected polygon with ``ring`` spliced in through a bridge disk.
+def _empty(s: Side):
+    if s.disk is None:
+        return s.start == s.end
+    return s.sweep <= 0.0
 
-    The bridge touches side j of ``connected`` at t and side k of ``ring`` at p.
+
+class SidePool:
+    """The polygon being joined, as a linked cycle of sides over growing arrays.
+
+    Splicing a hole in replaces one side by a chain of new ones; the column
+    arrays of :class:`SideArrays` only ever grow (a replaced side is marked
+    inactive), so each bridge costs O(new sides) Python work plus the O(m)
+    numpy first-hit query, instead of rebuilding the polygon's arrays.
     """
-    before_t, after_t = split_side(connected[j], t, conn_centre)
+
+    FIELDS = ("is_arc", "start", "end", "centre", "radius", "normal", "angle0", "sweep", "obj")
+
+    def __init__(self, sides, disks, edge_normal):
+        self.disks, self.edge_normal = disks, edge_normal
+        self.sides: list[Side] = []
+        self.nxt: list[int] = []
+        self.prv: list[int] = []
+        self.size = 0
+        self.buf = {}
+        self._append(sides)
+        n = len(sides)
+        self.nxt = [(i + 1) % n for i in range(n)]
+        self.prv = [(i - 1) % n for i in range(n)]
+
+    def _append(self, sides):
+        """Add sides to the pool (unlinked); returns their indices."""
+        new = SideArrays(sides, self.disks, self.edge_normal)
+        k = len(sides)
+        if not self.buf:
+            cap = max(16, 2 * k)
+            self.buf = {
+                f: np.zeros((cap,) + getattr(new, f).shape[1:], getattr(new, f).dtype)
+                for f in self.FIELDS
+            }
+            self.buf["active"] = np.zeros(cap, bool)
+        cap = len(self.buf["active"])
+        if self.size + k > cap:
+            grow = max(cap, self.size + k)
+            for f, a in self.buf.items():
+                self.buf[f] = np.concatenate((a, np.zeros((grow,) + a.shape[1:], a.dtype)))
+        for f in self.FIELDS:
+            self.buf[f][self.size : self.size + k] = getattr(new, f)
+        self.buf["active"][self.size : self.size + k] = True
+        first = self.size
+        self.size += k
+        self.sides.extend(sides)
+        self.nxt.extend([-1] * k)
+        self.prv.extend([-1] * k)
+        return list(range(first, first + k))
+
+    def arrays(self):
+        """A :class:`SideArrays` view of every side ever added (see ``active``)."""
+        view = object.__new__(SideArrays)
+        for f in self.FIELDS:
+            setattr(view, f, self.buf[f][: self.size])
+        return view
+
+    @property
+    def active(self):
+        return self.buf["active"][: self.size]
+
+    def replace(self, j, chain):
+        """Put the sides of ``chain`` (in order) where side j was."""
+        chain = [s for s in chain if not _empty(s)]
+        before, after = self.prv[j], self.nxt[j]
+        self.buf["active"][j] = False
+        ids = self._append(chain)
+        links = [before] + ids + [after]
+        for a, b in zip(links, links[1:], strict=False):
+            self.nxt[a] = b
+            self.prv[b] = a
+
+    def ordered(self):
+        """The sides in order around the polygon."""
+        start = int(np.flatnonzero(self.active)[0])
+        out = [self.sides[start]]
+        j = self.nxt[start]
+        while j != start:
+            out.append(self.sides[j])
+            j = self.nxt[j]
+        return out
+
+
+def bridge_chain(side_j, t, ring, k, p, disk_index, centre, conn_centre, ring_centre):
+    """The sides replacing ``side_j`` when a bridge disk joins ``ring`` at p to it at t."""
+    before_t, after_t = split_side(side_j, t, conn_centre)
     rk = ring[k]
     if rk.disk is not None and rk.start == rk.end and rk.sweep >= 2 * math.pi - 1e-12:
         # a full circle (point hole disk): restart it at p
@@ -133,11 +225,4 @@ def splice(connected, j, t, ring, k, p, disk_index, centre, conn_centre, ring_ce
     a1 = cw_angle(centre, t, p)
     arc_in = Side(disk_index, -1, t, p, a1)
     arc_out = Side(disk_index, -1, p, t, 2 * math.pi - a1)
-    pieces = connected[:j] + [before_t, arc_in] + around + [arc_out, after_t] + connected[j + 1 :]
-    return [s for s in pieces if not _empty(s)]
-
-
-def _empty(s: Side):
-    if s.disk is None:
-        return s.start == s.end
-    return s.sweep <= 0.0
+    return [before_t, arc_in] + around + [arc_out, after_t]

@@ -28,7 +28,7 @@ from .corners import (
     shrink_overlaps,
     tighten_edges,
 )
-from .holes import first_hit, leftmost_point, splice
+from .holes import SidePool, bridge_chain, first_hit, leftmost_point
 from .subdivide import find_split_disk, piece_sizes, split_polygon
 
 TWO_PI = 2.0 * math.pi
@@ -351,20 +351,20 @@ def _connect(b: _Builder, outer, holes):
         j, p, n = leftmost_point(h, arr)
         starts.append((p[0], j, p, n))
     order = sorted(range(len(holes)), key=lambda q: (starts[q][0], starts[q][2][1]))
-    connected = outer
+    pool = SidePool(outer, b.disk_array, b.edge_normal)
     for q in order:
         ring = holes[q]
         _, k, p, n = starts[q]
-        arr = b.arrays(connected)
-        j, r, t = first_hit(arr, p, n)
+        j, r, t = first_hit(pool.arrays(), p, n, pool.active)
+        side = pool.sides[j]
         c = (p[0] + r * n[0], p[1] + r * n[1])
-        if connected[j].disk is None:
-            t = b.edge_point(connected[j].edge, t)
+        if side.disk is None:
+            t = b.edge_point(side.edge, t)
         kd = b.add_disk(c[0], c[1], r, "bridge", (f"hole side at {p}", f"side at {t}"))
-        connected = splice(
-            connected, j, t, ring, k, p, kd, c, b.centre(connected[j]), b.centre(ring[k])
-        )
-    return connected
+        pool.disks = b.disk_array
+        chain = bridge_chain(side, t, ring, k, p, kd, c, b.centre(side), b.centre(ring[k]))
+        pool.replace(j, chain)
+    return pool.ordered()
 
 
 def _admissible(sides):
