@@ -52,11 +52,11 @@ def test_named_shapes(name):
     "uid, region", list(cgshop_instances()), ids=lambda v: v if isinstance(v, str) else ""
 )
 def test_cgshop_instances(uid, region):
-    # point sets cost more: each point hole brings a disk and a bridge (five sides)
-    mesh, cert = check(region, per_vertex=60.0)
-    # integer coordinates up to 1e4 with tiny disks near close points: a few
-    # slivers carry the rounding of their short edges (see angle_bound)
-    assert cert.max_angle_excess <= 1e-9
+    # polygons stay within 40 triangles per vertex (about 26 in the median); point
+    # sets cost more: each point hole brings a disk and a bridge (four more sides)
+    bound = 50.0 if uid.startswith("point-set") else 40.0
+    mesh, cert = check(region, per_vertex=bound)
+    assert cert.max_angle_excess <= ANGLE_TOL
 
 
 def test_square_is_exactly_right():
