@@ -80,8 +80,9 @@ def test_named_shapes_pack(name):
     assert counts.get("disks_corner", 0) + reflex_disks // 2 == n
     assert reflex_disks % 2 == 0
     assert counts.get("disks_point", 0) == len(region.points)
-    # one bridge per hole and point hole
-    assert counts.get("disks_bridge", 0) == len(region.holes) + len(region.points)
+    # one bridge per hole and per point hole whose disk does not touch the polygon
+    bridges = len(region.holes) + len(region.points) - p.touching_points
+    assert counts.get("disks_bridge", 0) == bridges
     # Lemma 1: the m-sided arc polygon A needs at most m - 4 split disks, plus one
     # for each awkward four-sided region split again for stage 2
     assert counts.get("disks_split", 0) <= max(p.big_sides - 4, 0) + p.extra_splits
@@ -90,7 +91,8 @@ def test_named_shapes_pack(name):
     # cut in two, and the hole side at its foot cut in two or the point hole's circle)
     r = reflex_disks // 2
     # (an edge whose two corner disks touch has no straight side in A)
-    sides = 2 * n + r + 4 * (len(region.holes) + len(region.points)) - p.touching_edges
+    # (a point hole joined by touching adds its circle and cuts one side: two)
+    sides = 2 * n + r + 4 * bridges + 2 * p.touching_points - p.touching_edges
     assert p.big_sides == sides
     assert p.extra_splits <= 0.1 * len(p.regions)
 

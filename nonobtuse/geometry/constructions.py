@@ -142,6 +142,8 @@ def radical_foot(o1, r1, o2, r2):
     """Where the radical axis of two circles crosses their line of centres."""
     dx, dy = o2[0] - o1[0], o2[1] - o1[1]
     d2 = dx * dx + dy * dy
+    if d2 == 0.0:
+        return None
     s = 0.5 * (1.0 + (r1 * r1 - r2 * r2) / d2)
     return (o1[0] + s * dx, o1[1] + s * dy)
 

@@ -257,21 +257,16 @@ def point_hole_radii(points, edge_start, edge_end, disk_centres, disk_radii):
     """Radius of the disk centred on each point hole: a fraction of its clearance.
 
     The clearance is the distance to the nearest edge, corner disk, or half the
-    distance to the nearest other point hole.
+    distance to the nearest other point hole.  Returns (radii, the distance to
+    the nearest edge or corner disk alone).
     """
     if len(points) == 0:
-        return np.zeros(0)
+        return np.zeros(0), np.zeros(0)
     segs = shapely.linestrings(np.stack((edge_start, edge_end), axis=1))
     tree = shapely.STRtree(segs)
     pts = shapely.points(points)
     _, d_edge = tree.query_nearest(pts, return_distance=True, all_matches=False)
-    clearance = np.asarray(d_edge, dtype=float)
-    if len(points) > 1:
-        from scipy.spatial import cKDTree
-
-        dd, _ = cKDTree(points).query(points, k=2)
-        # half way to the nearest point hole: the two disks then keep a gap
-        clearance = np.minimum(clearance, 0.5 * dd[:, 1])
+    to_boundary = np.asarray(d_edge, dtype=float)
     boxes = shapely.box(
         disk_centres[:, 0] - disk_radii,
         disk_centres[:, 1] - disk_radii,
@@ -279,11 +274,18 @@ def point_hole_radii(points, edge_start, edge_end, disk_centres, disk_radii):
         disk_centres[:, 1] + disk_radii,
     )
     dtree = shapely.STRtree(boxes)
-    pi, di = dtree.query(pts, predicate="dwithin", distance=clearance)
+    pi, di = dtree.query(pts, predicate="dwithin", distance=to_boundary)
     if len(pi):
         gap = np.hypot(*(points[pi] - disk_centres[di]).T) - disk_radii[di]
-        np.minimum.at(clearance, pi, gap)
-    return POINT_FRACTION * clearance
+        np.minimum.at(to_boundary, pi, gap)
+    clearance = to_boundary.copy()
+    if len(points) > 1:
+        from scipy.spatial import cKDTree
+
+        dd, _ = cKDTree(points).query(points, k=2)
+        # half way to the nearest point hole: the two disks then keep a gap
+        clearance = np.minimum(clearance, 0.5 * dd[:, 1])
+    return POINT_FRACTION * clearance, to_boundary
 
 
 def _edge_direction(fam: CornerFamilies, i, out: bool):

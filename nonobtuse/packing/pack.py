@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import ConstructionError
 from ..frames.events import DiskPlaced, RegionClosed, RegionCreated, StageStarted
 from ..geometry.constructions import point_on_segment, tangency_point_circles
-from .arcpolygon import Side, SideArrays, arc_polygon_area, cw_angle
+from .arcpolygon import Side, SideArrays, arc_polygon_area, cw_angle, split_side
 from .corners import (
     CONVEX,
     REFLEX,
@@ -29,7 +29,7 @@ from .corners import (
     tighten_edges,
 )
 from .holes import SidePool, bridge_chain, first_hit, leftmost_point
-from .subdivide import find_split_disk, piece_sizes, split_polygon
+from .subdivide import _within, find_split_disk, piece_sizes, split_polygon, tangency_point
 
 TWO_PI = 2.0 * math.pi
 
@@ -89,6 +89,8 @@ class Packing:
     extra_splits: int = 0
     #: edges of P whose two corner disks touch (each a small three-sided region)
     touching_edges: int = 0
+    #: point holes whose disk touches the joined polygon (no bridge disk)
+    touching_points: int = 0
 
     def augmented(self, i: int) -> np.ndarray:
         """The augmented region R+ of region i: R with the sectors of its arcs.
@@ -326,25 +328,29 @@ def _still_touching(verts, fam, radii, touching, next_v):
 
 
 def _point_holes(b: _Builder):
+    """Point holes and the radius of the disk each would get with a bridge."""
     pts = np.asarray(b.region.points, float).reshape(-1, 2)
     if len(pts) == 0:
-        return []
+        return pts, np.zeros(0), np.zeros(0)
     d = b.disk_array
-    radii = point_hole_radii(pts, b.edge_start, b.edge_end, d[:, :2], d[:, 2])
-    rings = []
-    for q, (p, r) in enumerate(zip(pts, radii, strict=True)):
+    radii, to_boundary = point_hole_radii(pts, b.edge_start, b.edge_end, d[:, :2], d[:, 2])
+    for q, r in enumerate(radii):
         if not r > 0:
             raise ConstructionError(f"point hole {q} has no room for a disk")
-        k = b.add_disk(p[0], p[1], r, "point", (f"point hole {q}",))
-        s = (float(p[0] - r), float(p[1]))
-        rings.append([Side(k, -1, s, s, TWO_PI)])
-    return rings
+    return pts, radii, to_boundary
 
 
-def _connect(b: _Builder, outer, holes):
-    """Join every hole to the outer ring with bridge disks (module holes)."""
-    if not holes:
-        return outer
+def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
+    """Join every hole and point hole to the outer ring (module holes).
+
+    Holes and point holes are taken from left to right.  A hole is joined by a
+    bridge disk.  A point hole's disk grows until it touches the joined
+    polygon, when nothing else is nearer: it joins at that tangency with no
+    bridge (the polygon gains two sides, not four, and the packing one disk
+    fewer).  Otherwise it keeps its bridge-sized radius and gets a bridge.
+    Returns (the joined polygon, the ids of the point holes' rings, the number
+    joined by tangency).
+    """
     starts = []
     for h in holes:
         arr = b.arrays(h)
@@ -352,9 +358,8 @@ def _connect(b: _Builder, outer, holes):
         starts.append((p[0], j, p, n))
     order = sorted(range(len(holes)), key=lambda q: (starts[q][0], starts[q][2][1]))
     pool = SidePool(outer, b.disk_array, b.edge_normal)
-    for q in order:
-        ring = holes[q]
-        _, k, p, n = starts[q]
+
+    def join(ring, k, p, n):
         j, r, t = first_hit(pool.arrays(), p, n, pool.active)
         side = pool.sides[j]
         c = (p[0] + r * n[0], p[1] + r * n[1])
@@ -362,9 +367,66 @@ def _connect(b: _Builder, outer, holes):
             t = b.edge_point(side.edge, t)
         kd = b.add_disk(c[0], c[1], r, "bridge", (f"hole side at {p}", f"side at {t}"))
         pool.disks = b.disk_array
-        chain = bridge_chain(side, t, ring, k, p, kd, c, b.centre(side), b.centre(ring[k]))
-        pool.replace(j, chain)
-    return pool.ordered()
+        pool.replace(j, bridge_chain(side, t, ring, k, p, kd, c, b.centre(side), b.centre(ring[k])))
+
+    # holes and point holes from left to right: those not joined yet lie to the right
+    items = [(starts[q][0], starts[q][2][1], 0, q) for q in order]
+    items += [(points[q][0] - point_radii[q], points[q][1], 1, q) for q in range(len(points))]
+    ids, tangent = [], 0
+    for _, _, is_point, q in sorted(items):
+        if not is_point:
+            _, k, p, n = starts[q]
+            join(holes[q], k, p, n)
+            continue
+        x, y = float(points[q][0]), float(points[q][1])
+        r = float(point_radii[q])
+        reach = _touching_radius(pool, (x, y), q, points, point_radii, r, to_boundary[q])
+        if reach is not None:
+            r, j, t = reach
+            k = b.add_disk(x, y, r, "point", (f"point hole {q}", f"touches side at {t}"))
+            ids.append(b.open_region([Side(k, -1, t, t, TWO_PI)]))
+            side = pool.sides[j]
+            before, after = split_side(side, t, b.centre(side))
+            pool.disks = b.disk_array
+            pool.replace(j, [before, Side(k, -1, t, t, TWO_PI), after])
+            point_radii[q] = r
+            tangent += 1
+            continue
+        k = b.add_disk(x, y, r, "point", (f"point hole {q}",))
+        p = (x - r, y)
+        ring = [Side(k, -1, p, p, TWO_PI)]
+        ids.append(b.open_region(ring))
+        pool.disks = b.disk_array
+        join(ring, 0, p, (-1.0, 0.0))
+    return pool.ordered(), ids, tangent
+
+
+def _touching_radius(pool, x, q, points, radii, r_bridge, clearance):
+    """Radius at which point hole q's disk touches the joined polygon, if that is safe.
+
+    Safe: the joined polygon is nearer than every edge and corner disk of the
+    holes not joined yet (``clearance``), its nearest side is nearer than the
+    next one by a margin (a single tangency), the disk stays clear of every
+    point hole not joined yet (at its bridge-sized radius), and the touching
+    point lies inside the side.
+    """
+    arr = pool.arrays()
+    d = np.where(pool.active, arr.distances(x), np.inf)
+    order = np.argsort(d)[:2]
+    j = int(order[0])
+    r = float(d[j])
+    if not r_bridge < r <= clearance * (1 - 1e-9):
+        return None
+    if len(order) > 1 and d[order[1]] <= r * (1 + 1e-6):
+        return None
+    others = np.hypot(points[:, 0] - x[0], points[:, 1] - x[1]) - radii
+    others[q] = np.inf
+    if np.any(others <= r * (1 + 1e-6)):
+        return None
+    t = tangency_point(arr, j, x, r)
+    if not _within(arr, j, t):
+        return None
+    return r, j, t
 
 
 def _admissible(sides):
@@ -464,11 +526,14 @@ def pack(region, *, recorder=None, tighten=True) -> Packing:
     rings, corner_regions, edge_regions = _corners(b)
     corner_ids = [b.open_region(sides, v) for v, sides in corner_regions]
     edge_ids = [b.open_region(sides) for sides in edge_regions]
-    point_rings = _point_holes(b)
-    ring_ids = [b.open_region(r) for r in rings + point_rings]
+    points, point_radii, to_boundary = _point_holes(b)
+    ring_ids = [b.open_region(r) for r in rings]
     if recorder is not None:
         recorder.emit(StageStarted("holes"))
-    big = _connect(b, rings[0], rings[1:] + point_rings)
+    big, point_ids, tangent_points = _connect(
+        b, rings[0], rings[1:], points, point_radii, to_boundary
+    )
+    ring_ids += point_ids
     if len(ring_ids) > 1:
         for k in ring_ids:
             b.close_region(k)
@@ -501,4 +566,5 @@ def pack(region, *, recorder=None, tighten=True) -> Packing:
         big_sides=len(big),
         extra_splits=b.extra_splits,
         touching_edges=len(edge_regions),
+        touching_points=tangent_points,
     )

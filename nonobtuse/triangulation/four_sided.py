@@ -91,6 +91,8 @@ def power_fan(objs, ts, diagonal, on_edge):
         return None
     if line is None:
         q = radical_foot(d1.centre, d1.radius, d3.centre, d3.radius)
+        if q is None:
+            return None
     else:
         q = on_edge(line.edge, (d3 if d1.is_line else d1).centre)
     # the two halves of R+ cut by the diagonal, with q marked by None
