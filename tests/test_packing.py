@@ -115,3 +115,48 @@ def test_pack_does_not_mutate_input():
 @given(regions())
 def test_random_regions_pack(region):
     check_packing(region)
+
+
+def test_split_falls_back_to_consecutive_sides():
+    """A five-sided polygon from a 10^5-vertex run, two of whose arcs sweep more
+    than pi: the sampled search finds only disks on three consecutive sides there,
+    and the packing then uses one of those (see pack._subdivide)."""
+    from nonobtuse.packing.subdivide import find_split_disk, validate_disk
+
+    arr = object.__new__(SideArrays)
+    arr.is_arc = np.array([False, True, True, False, True])
+    arr.start = np.array(
+        [
+            [67.36425036343155, 33.61435347942507],
+            [66.50392321915423, 33.04023479017285],
+            [66.58173106425359, 32.90642309650944],
+            [66.65401642970524, 32.75775510834437],
+            [67.59722968953294, 33.20204919090784],
+        ]
+    )
+    arr.end = np.roll(arr.start, -1, axis=0)
+    arr.centre = np.array(
+        [
+            [0.0, 0.0],
+            [66.54696544006246, 32.97573525080832],
+            [66.61879168092351, 32.83253542036952],
+            [0.0, 0.0],
+            [67.4960484853399, 33.41685163187119],
+        ]
+    )
+    arr.radius = np.array([0.0, 0.07754239717051646, 0.08266122424276925, 0.0, 0.2374399391967681])
+    arr.normal = np.array(
+        [
+            [0.5550798334694993, -0.8317970777031336],
+            [0, 0],
+            [0, 0],
+            [-0.4261338868908041, 0.9046601076887029],
+            [0, 0],
+        ]
+    )
+    arr.angle0 = np.array([0.0, 2.1592552669560625, 2.035707526843136, 0.0, -1.1305814262098557])
+    arr.sweep = np.array([0.0, 3.265140393702856, 3.166288953052968, 0.0, 2.993348614013641])
+    arr.obj = np.array([-19549, 167986, 29577, -19543, 186159])
+    disk, touch = find_split_disk(arr, allow_consecutive=True)
+    assert disk[2] > 0
+    assert list(validate_disk(arr, tuple(touch[:3]), np.array(disk))) == list(touch)

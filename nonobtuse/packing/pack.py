@@ -480,7 +480,16 @@ def _subdivide(b: _Builder, big, big_id):
         if guard > limit:
             raise ConstructionError("subdivision does not terminate")
         arr = b.arrays(sides)
-        disk, touch = find_split_disk(arr, allow_consecutive=len(sides) <= 4, prefer=prefer)
+        try:
+            disk, touch = find_split_disk(arr, allow_consecutive=len(sides) <= 4, prefer=prefer)
+        except ConstructionError:
+            if len(sides) <= 4:
+                raise
+            # No disk on three non-consecutive sides was found (a polygon whose
+            # arcs sweep more than pi can hide it from the samples): a disk on
+            # three consecutive sides still cuts off two three-sided regions and
+            # leaves a smaller polygon; the loop guard bounds the retries.
+            disk, touch = find_split_disk(arr, allow_consecutive=True)
         k = len(b.disks)
         pieces, _ = split_polygon(sides, arr, k, disk, touch)
         b.add_disk(
