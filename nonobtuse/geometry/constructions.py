@@ -100,19 +100,6 @@ def apollonius(kinds, a, b, guess, *, max_iter=60):
     return x, y, r
 
 
-def foot_on_line(p, a, n):
-    """Orthogonal projection of ``p`` on the line through ``a`` with unit normal ``n``."""
-    s = (p[0] - a[0]) * n[0] + (p[1] - a[1]) * n[1]
-    return (p[0] - s * n[0], p[1] - s * n[1])
-
-
-def point_towards(o, rho, x):
-    """The point of the circle (o, rho) on the segment towards ``x``."""
-    dx, dy = x[0] - o[0], x[1] - o[1]
-    d = math.hypot(dx, dy)
-    return (o[0] + rho * dx / d, o[1] + rho * dy / d)
-
-
 def tangency_point_circles(o1, r1, o2, r2):
     """Tangency point of two externally tangent circles, on the line of centres.
 

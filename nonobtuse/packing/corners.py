@@ -16,6 +16,10 @@ shrink pairs that still overlap.  Shrinking a corner disk moves it into the
 corner region it already covers, so it never creates a new conflict: one pass
 suffices.  Candidate features come from a shapely STRtree query, so the cost is
 near-linear in n.
+
+Then :func:`tighten_edges` grows disks until the two disks at the ends of an
+edge touch, where their other edges, the first-hit bound and the order of the
+tangency points on each edge allow it (the packing then has fewer sides).
 """
 
 from __future__ import annotations
