@@ -247,14 +247,7 @@ def cmd_mesh(args) -> int:
     points = load_points(args.points) if args.points else None
     rec = _progress_recorder()
     t0 = time.perf_counter()
-    try:
-        tri = triangulate_input(regions, points=points, recorder=rec)
-    except ConstructionError:
-        raise
-    except (NonobtuseError, ValueError) as exc:
-        raise _naming(args.input, exc) from exc
-    finally:
-        _close(rec)
+    tri = _triangulate_named(args.input, regions, rec, points=points)
     wall = time.perf_counter() - t0
     try:
         write_mesh(tri, args.output, instance=instance if fmt == "cgshop-solution" else None)
@@ -277,6 +270,18 @@ def cmd_mesh(args) -> int:
     return 0
 
 
+def _triangulate_named(source, regions, rec, points=None):
+    """Triangulate with a progress recorder; an input problem names ``source``."""
+    try:
+        return triangulate_input(regions, points=points, recorder=rec)
+    except ConstructionError:
+        raise
+    except (NonobtuseError, ValueError) as exc:
+        raise _naming(source, exc) from exc
+    finally:
+        _close(rec)
+
+
 def cmd_animate(args) -> int:
     from .frames.history import History
     from .plotting import animate
@@ -288,14 +293,7 @@ def cmd_animate(args) -> int:
         raise CLIError("--fps and --max-frames must be positive")
     regions, _ = load_regions(args.input)
     rec = _progress_recorder()
-    try:
-        tri = triangulate_input(regions, recorder=rec)
-    except ConstructionError:
-        raise
-    except (NonobtuseError, ValueError) as exc:
-        raise _naming(args.input, exc) from exc
-    finally:
-        _close(rec)
+    tri = _triangulate_named(args.input, regions, rec)
     history = History(tri, rec.events, rec.times, rec.stage_times())
     try:
         animate(history, out, fps=args.fps, max_frames=args.max_frames,

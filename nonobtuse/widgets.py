@@ -318,14 +318,9 @@ class StepRenderer:
         self._reset_axes()
 
         # static: the region's rings and point holes, drawn on top of everything
-        rings, pts = [], []
-        for r in inputs:
-            for ring in [r.outer, *r.holes]:
-                ring = np.asarray(ring, float)
-                rings.append(np.vstack([ring, ring[:1]]))
-            p = np.asarray(r.points, float).reshape(-1, 2)
-            if len(p):
-                pts.append(p)
+        from .plotting.draw import region_outline
+
+        rings, pts = region_outline(inputs)
         self._outline = LineCollection(rings, colors="k", linewidths=1.2, zorder=4)
         if fast:
             # animated: skipped by canvas.draw(), so the cached background is the empty axes

@@ -198,6 +198,19 @@ class _Scene:
         return lo, hi
 
 
+def region_outline(regions):
+    """The closed rings (outer and holes) and the point-hole arrays of some regions."""
+    rings, pts = [], []
+    for r in regions:
+        for ring in [r.outer, *r.holes]:
+            ring = np.asarray(ring, float)
+            rings.append(np.vstack([ring, ring[:1]]))
+        p = np.asarray(r.points, float).reshape(-1, 2)
+        if len(p):
+            pts.append(p)
+    return rings, pts
+
+
 def _colour_list(names, table):
     # known names in the table's order (a stable legend), then any others
     present = set(names)
@@ -319,15 +332,7 @@ def draw(
         used["disks"] = list(colours)
 
     # the region P: rings and point holes
-    rings = []
-    pts = []
-    for r in scene.inputs:
-        for ring in [r.outer, *r.holes]:
-            ring = np.asarray(ring, float)
-            rings.append(np.vstack([ring, ring[:1]]))
-        p = np.asarray(r.points, float).reshape(-1, 2)
-        if len(p):
-            pts.append(p)
+    rings, pts = region_outline(scene.inputs)
     ax.add_collection(LineCollection(rings, colors="k", linewidths=1.2, zorder=4))
     if pts:
         p = np.vstack(pts)
