@@ -343,20 +343,24 @@ def _point_holes(b: _Builder):
 def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
     """Join every hole and point hole to the outer ring (module holes).
 
-    Holes and point holes are taken from left to right.  A hole is joined by a
-    bridge disk.  A point hole's disk grows until it touches the joined
-    polygon, when nothing else is nearer: it joins at that tangency with no
-    bridge (the polygon gains two sides, not four, and the packing one disk
-    fewer).  Otherwise it keeps its bridge-sized radius and gets a bridge.
-    Returns (the joined polygon, the ids of the point holes' rings, the number
-    joined by tangency).
+    Point holes join by tangency wherever they can, nearest first: a point
+    hole's disk grows until it touches the joined polygon (the outer ring, the
+    holes and point holes joined so far, their disks), when no hole or point
+    hole not joined yet is in the way.  That costs the remainder region two
+    sides and no bridge disk, against four sides and a bridge, and a point
+    hole joined this way lets its neighbours join by touching it, so whole
+    clusters of point holes hang off the boundary by tangencies.  When no point
+    hole can join, the leftmost item not joined yet (a hole, or a point hole
+    at its bridge-sized radius) is joined by the paper's bridge disk: every
+    item not joined lies right of its leftmost point, so the bridge only
+    touches the joined part.  Returns (the joined polygon, the ids of the
+    point holes' rings, the number joined by tangency).
     """
     starts = []
     for h in holes:
         arr = b.arrays(h)
         j, p, n = leftmost_point(h, arr)
         starts.append((p[0], j, p, n))
-    order = sorted(range(len(holes)), key=lambda q: (starts[q][0], starts[q][2][1]))
     pool = SidePool(outer, b.disk_array, b.edge_normal)
 
     def join(ring, k, p, n):
@@ -369,29 +373,89 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
         pool.disks = b.disk_array
         pool.replace(j, bridge_chain(side, t, ring, k, p, kd, c, b.centre(side), b.centre(ring[k])))
 
-    # holes and point holes from left to right: those not joined yet lie to the right
-    items = [(starts[q][0], starts[q][2][1], 0, q) for q in order]
-    items += [(points[q][0] - point_radii[q], points[q][1], 1, q) for q in range(len(points))]
+    pending_holes = sorted(range(len(holes)), key=lambda q: (starts[q][0], starts[q][2][1]))
+    hole_sides = [s for h in holes for s in h]
+    hole_arr = b.arrays(hole_sides) if hole_sides else None
+    hole_of = np.concatenate([np.full(len(h), q) for q, h in enumerate(holes)] or [np.zeros(0)])
+    hole_open = np.ones(len(holes), bool)
+    pending = np.ones(len(points), bool)
+    tree = None
+    if len(points) > 1:
+        from scipy.spatial import cKDTree
+
+        tree = cKDTree(points)
     ids, tangent = [], 0
-    for _, _, is_point, q in sorted(items):
-        if not is_point:
-            _, k, p, n = starts[q]
-            join(holes[q], k, p, n)
-            continue
-        x, y = float(points[q][0]), float(points[q][1])
-        r = float(point_radii[q])
-        reach = _touching_radius(pool, (x, y), q, points, point_radii, r, to_boundary[q])
-        if reach is not None:
-            r, j, t = reach
-            k = b.add_disk(x, y, r, "point", (f"point hole {q}", f"touches side at {t}"))
-            ids.append(b.open_region([Side(k, -1, t, t, TWO_PI)]))
-            side = pool.sides[j]
-            before, after = split_side(side, t, b.centre(side))
-            pool.disks = b.disk_array
-            pool.replace(j, [before, Side(k, -1, t, t, TWO_PI), after])
-            point_radii[q] = r
+
+    def blocked_by_holes(x, r):
+        if hole_arr is None or not hole_open.any():
+            return False
+        d = hole_arr.distances(x)
+        return bool(np.any(hole_open[hole_of] & (d <= r * (1 + 1e-6))))
+
+    def try_tangent(q):
+        x = (float(points[q][0]), float(points[q][1]))
+        reach = _touching_radius(pool, x, q, points, pending, tree)
+        if reach is None or blocked_by_holes(x, reach[0]):
+            return False
+        r, j, t = reach
+        k = b.add_disk(x[0], x[1], r, "point", (f"point hole {q}", f"touches side at {t}"))
+        ids.append(b.open_region([Side(k, -1, t, t, TWO_PI)]))
+        side = pool.sides[j]
+        before, after = split_side(side, t, b.centre(side))
+        pool.disks = b.disk_array
+        pool.replace(j, [before, Side(k, -1, t, t, TWO_PI), after])
+        point_radii[q] = r
+        pending[q] = False
+        return True
+
+    def bridge_radius(q):
+        arr = pool.arrays()
+        d = np.where(pool.active, arr.distances(points[q]), np.inf)
+        return min(float(point_radii[q]), 0.5 * float(d.min()))
+
+    while pending.any() or pending_holes:
+        # tangency joins, nearest first; a join may free its neighbours
+        queue = deque(int(q) for q in np.nonzero(pending)[0])
+        queued = set(queue)
+        while queue:
+            q = queue.popleft()
+            queued.discard(q)
+            if not pending[q] or not try_tangent(q):
+                continue
             tangent += 1
+            if tree is not None:
+                near = tree.query_ball_point(points[q], 4.0 * point_radii[q] + 1e-300)
+                for u in sorted(near):
+                    if pending[u] and u not in queued:
+                        queue.append(u)
+                        queued.add(u)
+        left = [int(q) for q in np.nonzero(pending)[0]]
+        if not left and not pending_holes:
+            break
+        # bridge the leftmost item not joined yet
+        radii_now = {q: bridge_radius(q) for q in left}
+        best_point = min(
+            left, key=lambda q: (points[q][0] - radii_now[q], points[q][1]), default=None
+        )
+        best_hole = pending_holes[0] if pending_holes else None
+        point_first = best_point is not None and (
+            best_hole is None
+            or (points[best_point][0] - radii_now[best_point], points[best_point][1])
+            < (starts[best_hole][0], starts[best_hole][2][1])
+        )
+        if not point_first:
+            pending_holes.pop(0)
+            hole_open[best_hole] = False
+            _, k, p, n = starts[best_hole]
+            join(holes[best_hole], k, p, n)
             continue
+        q = best_point
+        x, y = float(points[q][0]), float(points[q][1])
+        r = radii_now[q]
+        if not r > 0:
+            raise ConstructionError(f"point hole {q} has no room for a disk")
+        point_radii[q] = r
+        pending[q] = False
         k = b.add_disk(x, y, r, "point", (f"point hole {q}",))
         p = (x - r, y)
         ring = [Side(k, -1, p, p, TWO_PI)]
@@ -401,28 +465,32 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
     return pool.ordered(), ids, tangent
 
 
-def _touching_radius(pool, x, q, points, radii, r_bridge, clearance):
+#: a point hole's disk touching the joined polygon leaves this share of the
+#: distance to every point hole not joined yet as room for that one's disk
+POINT_ROOM = 0.1
+
+
+def _touching_radius(pool, x, q, points, pending, tree):
     """Radius at which point hole q's disk touches the joined polygon, if that is safe.
 
-    Safe: the joined polygon is nearer than every edge and corner disk of the
-    holes not joined yet (``clearance``), its nearest side is nearer than the
-    next one by a margin (a single tangency), the disk stays clear of every
-    point hole not joined yet (at its bridge-sized radius), and the touching
-    point lies inside the side.
+    Safe: its nearest side is nearer than the next one by a margin (a single
+    tangency), the touching point lies inside the side, and every point hole
+    not joined yet keeps :data:`POINT_ROOM` of its distance to q free.  (The
+    caller checks the holes not joined yet.)  Returns (radius, side, point).
     """
     arr = pool.arrays()
     d = np.where(pool.active, arr.distances(x), np.inf)
     order = np.argsort(d)[:2]
     j = int(order[0])
     r = float(d[j])
-    if not r_bridge < r <= clearance * (1 - 1e-9):
+    if not (0 < r < np.inf):
         return None
     if len(order) > 1 and d[order[1]] <= r * (1 + 1e-6):
         return None
-    others = np.hypot(points[:, 0] - x[0], points[:, 1] - x[1]) - radii
-    others[q] = np.inf
-    if np.any(others <= r * (1 + 1e-6)):
-        return None
+    if tree is not None:
+        near = tree.query_ball_point(x, r / (1 - POINT_ROOM))
+        if any(pending[u] and u != q for u in near):
+            return None
     t = tangency_point(arr, j, x, r)
     if not _within(arr, j, t):
         return None
