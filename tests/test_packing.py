@@ -76,8 +76,9 @@ def test_named_shapes_pack(name):
     counts = p.counts()
     n = region.n_vertices
     reflex_disks = counts.get("disks_reflex", 0)
-    # one disk per convex or straight corner, two per reflex corner, one per point hole
-    assert counts.get("disks_corner", 0) + reflex_disks // 2 == n
+    # one disk per convex or straight corner, two per reflex corner, one per point
+    # hole, and one for both convex corners of an edge whose corners share a disk
+    assert counts.get("disks_corner", 0) + reflex_disks // 2 + p.shared_edges == n
     assert reflex_disks % 2 == 0
     assert counts.get("disks_point", 0) == len(region.points)
     # one bridge per hole and per point hole whose disk does not touch the polygon
@@ -92,7 +93,10 @@ def test_named_shapes_pack(name):
     r = reflex_disks // 2
     # (an edge whose two corner disks touch has no straight side in A)
     # (a point hole joined by touching adds its circle and cuts one side: two)
+    # (a disk shared by the two corners of an edge takes that edge's straight
+    # side and one arc out of A: two)
     sides = 2 * n + r + 4 * bridges + 2 * p.touching_points - p.touching_edges
+    sides -= 2 * p.shared_edges
     assert p.big_sides == sides
     assert p.extra_splits <= 0.1 * len(p.regions)
 
@@ -160,3 +164,58 @@ def test_split_falls_back_to_consecutive_sides():
     disk, touch = find_split_disk(arr, allow_consecutive=True)
     assert disk[2] > 0
     assert list(validate_disk(arr, tuple(touch[:3]), np.array(disk))) == list(touch)
+
+
+def _shared_disks(p):
+    """(disk, the three edges it is tangent to) for every disk shared by two corners."""
+    out = []
+    for k in np.nonzero(p.disk_kinds == "corner")[0]:
+        x, y, r = p.disks[k]
+        on = []
+        for e in range(len(p.edge_start)):
+            a = p.edge_start[e]
+            gap = (x - a[0]) * p.edge_normal[e][0] + (y - a[1]) * p.edge_normal[e][1] - r
+            if abs(gap) <= 1e-12 * r:
+                on.append(e)
+        if len(on) == 3:
+            out.append((k, on))
+    return out
+
+
+def test_short_edges_share_one_corner_disk():
+    """A 4 x 1 rectangle: each short edge's two corners share the disk tangent to
+    it and to both long edges, so A keeps only two arcs and two straight sides."""
+    region = nonobtuse.Region([(0, 0), (4, 0), (4, 1), (0, 1)])
+    p = check_packing(region)
+    assert p.shared_edges == 2
+    shared = _shared_disks(p)
+    assert len(shared) == 2
+    assert all(p.disks[k, 2] == pytest.approx(0.5, rel=1e-15) for k, _ in shared)
+    assert p.big_sides == 2 * 4 - 2 * 2
+    # each corner keeps a corner region of its own, cut into two right triangles
+    corners = [g for g in p.regions if g.holds_vertex]
+    assert len(corners) == 4 and all(len(g.sides) == 3 for g in corners)
+    tri = nonobtuse.triangulate(region, simplify=False)
+    assert tri.verify().ok(1e-12)
+    assert np.count_nonzero(tri.kinds == "corner") == 8
+
+
+def test_triangle_shares_its_incircle():
+    """In a triangle the disk tangent to three edges is the incircle; the third
+    corner's disk shrinks towards its vertex to make room."""
+    region = nonobtuse.Region([(0, 0), (5, 0), (1, 3)])
+    p = check_packing(region)
+    assert p.shared_edges == 1
+    (k, edges), = _shared_disks(p)
+    assert sorted(edges) == [0, 1, 2]
+    assert nonobtuse.triangulate(region).verify().ok(1e-10)
+
+
+def test_point_hole_keeps_an_edge_from_sharing():
+    """A point hole inside the would-be shared disk of the right-hand edge."""
+    region = nonobtuse.Region([(0, 0), (4, 0), (4, 1), (0, 1)], points=[(3.5, 0.5)])
+    p = check_packing(region)
+    assert p.shared_edges == 1
+    # only the left-hand edge (3) shares, its disk tangent to edges 2, 3 and 0
+    assert [sorted(e) for _, e in _shared_disks(p)] == [[0, 2, 3]]
+    assert nonobtuse.triangulate(region).verify().ok(1e-10)

@@ -269,7 +269,7 @@ def test_step_redraw_of_a_1000_vertex_region_is_fast():
     region = comb(teeth=250, depth=3.0)
     assert region.n_vertices == 1000
     h = nonobtuse.steps(region)
-    assert h.triangulation.n_triangles > 20000
+    assert h.triangulation.n_triangles > 10000  # a large mesh: the point of the test
     renderer = StepRenderer(h)
     table = RegionTable.from_history(h)
     n = len(h)

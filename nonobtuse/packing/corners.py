@@ -19,7 +19,12 @@ near-linear in n.
 
 Then :func:`tighten_edges` grows disks until the two disks at the ends of an
 edge touch, where their other edges, the first-hit bound and the order of the
-tangency points on each edge allow it (the packing then has fewer sides).
+tangency points on each edge allow it (the packing then has fewer sides), and
+:func:`shared_corner_disks` gives the two convex corners of a short edge one
+disk tangent to three edges (two sides fewer).  The paper isolates each vertex
+by one or two disks; nothing in its Section 4 needs the disks of different
+vertices to differ, and a shared disk's corner regions are still triangulated
+by two right triangles each.
 """
 
 from __future__ import annotations
@@ -401,3 +406,119 @@ def tighten_edges(verts, fam: CornerFamilies, radii, largest, next_v, prev_v, po
         locked[a] = locked[b] = True
         touching[a] = True
     return radii, touching
+
+
+#: a shared corner disk's tangency points on the two outer edges stay within
+#: this fraction of them (room for the corner disks at their far ends)
+SHARED_EDGE_FRACTION = 0.6
+
+
+def shared_corner_disks(verts, fam: CornerFamilies, radii, touching, next_v, prev_v, points=None):
+    """Edges whose two convex corners can share one disk tangent to three edges.
+
+    The disk tangent to an edge and to the edges before and after it isolates
+    both of the edge's vertices (each keeps a corner region of two right
+    triangles) and takes the edge out of the remainder region A together with
+    one arc: A has two sides fewer, so the subdivision leaves two four-sided
+    regions fewer (see :func:`tighten_edges` for the count).  An edge
+    qualifies when both corners are convex, no disk of its vertices touches a
+    neighbour along an edge, the disk's tangency points lie within
+    :data:`SHARED_EDGE_FRACTION` of the outer edges, the disk keeps off every
+    other edge, vertex and point hole, and off every other corner disk except
+    the two across the outer edges, which shrink towards their vertices to
+    make room (a shrunk corner disk stays inside the corner region it covers).
+    Edges are taken greedily in ring order; two shared disks never share a
+    vertex or overlap.
+
+    Returns (radii, shared): ``shared[i]`` is the shared disk's radius for the
+    edge from vertex i (its centre is ``verts[i] + shared[i] * fam.a1[i]``),
+    0 where the edge keeps two disks; ``radii`` has the shrunk neighbours.
+    """
+    n = len(verts)
+    radii = radii.copy()
+    shared = np.zeros(n)
+    if n < 3:
+        return radii, shared
+    j_of = np.asarray(next_v)
+    p_of = np.asarray(prev_v)
+    g_in = np.hypot(*fam.g_in.T)
+    g_out = np.hypot(*fam.g_out.T)
+    convex = fam.kind == CONVEX
+    cand = convex & convex[j_of] & ~touching & ~touching[p_of] & ~touching[j_of]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        big_r = np.where(cand, fam.len_out / (g_out + g_in[j_of]), 0.0)
+        cand &= np.isfinite(big_r) & (big_r > 0)
+        cand &= big_r * g_in <= SHARED_EDGE_FRACTION * fam.len_in
+        cand &= big_r * g_out[j_of] <= SHARED_EDGE_FRACTION * fam.len_out[j_of]
+    idx = np.nonzero(cand)[0]
+    if not len(idx):
+        return radii, shared
+    centres = verts[idx] + big_r[idx, None] * fam.a1[idx]
+    rr = big_r[idx]
+    slack = 1e-6
+    # other edges, vertices and point holes must stay clear
+    segs = shapely.linestrings(np.stack((verts, verts[j_of]), axis=1))
+    ci, ei = shapely.STRtree(segs).query(
+        shapely.points(centres), predicate="dwithin", distance=rr * (1 + slack)
+    )
+    own = (ei == p_of[idx[ci]]) | (ei == idx[ci]) | (ei == j_of[idx[ci]])
+    ok = np.ones(len(idx), bool)
+    ok[ci[~own]] = False
+    if points is not None and len(points):
+        pi, _ = shapely.STRtree(shapely.points(points)).query(
+            shapely.points(centres), predicate="dwithin", distance=rr * (1 + slack)
+        )
+        ok[pi] = False
+    disk_c, disk_r, owner = corner_disks_arrays(verts, fam, radii)
+    boxes = shapely.box(
+        disk_c[:, 0] - disk_r, disk_c[:, 1] - disk_r, disk_c[:, 0] + disk_r, disk_c[:, 1] + disk_r
+    )
+    dtree = shapely.STRtree(boxes)
+    used = np.zeros(n, bool)
+    chosen: list[tuple[np.ndarray, float]] = []
+    for q in np.nonzero(ok)[0].tolist():
+        i = int(idx[q])
+        j = int(j_of[i])
+        if used[i] or used[j]:
+            continue
+        c, r = centres[q], float(rr[q])
+        if any(math.dist(c, c2) < (r + r2) * (1 + slack) for c2, r2 in chosen):
+            continue
+        near = dtree.query(shapely.Point(c).buffer(r * (1 + slack), 8).envelope)
+        shrink: dict[int, float] = {}
+        fine = True
+        for k in near.tolist():
+            w = int(owner[k])
+            if w in (i, j):
+                continue
+            gap = math.dist(c, disk_c[k]) - (r + disk_r[k])
+            if gap >= slack * r:
+                continue
+            # only the disks across the two outer edges may shrink, and only
+            # when no touching pair of theirs depends on their radius
+            if w == p_of[i] and (fam.kind[w] != REFLEX or k >= n):
+                locked = touching[p_of[w]]
+            elif w == j_of[j] and k < n:
+                locked = touching[w]
+            else:
+                fine = False
+                break
+            if locked:
+                fine = False
+                break
+            a = disk_c[k] - verts[w]
+            a = a / disk_r[k]
+            wv = verts[w] - c
+            root = _smallest_positive_root(a @ a - 1.0, a @ wv - r, wv @ wv - r * r)
+            if root is None:
+                fine = False
+                break
+            shrink[w] = min(shrink.get(w, math.inf), 0.8 * root)
+        if not fine:
+            continue
+        for w, rho in shrink.items():
+            radii[w] = min(radii[w], rho)
+        shared[i] = r
+        used[i] = used[j] = True
+        chosen.append((c, r))
+    return radii, shared

@@ -25,6 +25,7 @@ from .corners import (
     CornerFamilies,
     corner_radii,
     point_hole_radii,
+    shared_corner_disks,
     shrink_overlaps,
     tighten_edges,
 )
@@ -91,6 +92,8 @@ class Packing:
     touching_edges: int = 0
     #: point holes whose disk touches the joined polygon (no bridge disk)
     touching_points: int = 0
+    #: edges whose two corners share one disk tangent to three edges
+    shared_edges: int = 0
 
     def augmented(self, i: int) -> np.ndarray:
         """The augmented region R+ of region i: R with the sectors of its arcs.
@@ -150,6 +153,8 @@ class _Builder:
         self.edge_normal = np.column_stack((-d[:, 1], d[:, 0]))
         self.next_id = 0
         self.extra_splits = 0
+        self.shared_edges = 0
+        self.shared_info: dict[int, tuple] = {}
         self.disks: list[tuple[float, float, float]] = []
         self.kinds: list[str] = []
         # a growing buffer: disk_array is a view of its first len(disks) rows
@@ -217,8 +222,16 @@ def _corners(b: _Builder):
         radii, touching = tighten_edges(verts, fam, radii, largest, b.next_v, b.prev_v, points)
         radii = shrink_overlaps(verts, fam, radii, touching, b.next_v)
         touching = _still_touching(verts, fam, radii, touching, b.next_v)
-    if not np.all(radii > 0):
-        bad = int(np.argmin(radii))
+    shared = np.zeros(len(verts))
+    if b.tighten:
+        radii, shared = shared_corner_disks(
+            verts, fam, radii, touching, b.next_v, b.prev_v, points
+        )
+    b.shared_edges = int(np.count_nonzero(shared))
+    absorbed = np.zeros(len(verts), bool)
+    absorbed[b.next_v[shared > 0]] = True
+    if not np.all((radii > 0) | absorbed):
+        bad = int(np.argmin(np.where(absorbed, np.inf, radii)))
         raise ConstructionError(f"corner disk at vertex {bad} has no room")
     # arcs and tangency points around every vertex
     around: list[list[Side]] = []
@@ -231,6 +244,9 @@ def _corners(b: _Builder):
         e_in, e_out = int(b.prev_v[i]), i
         kind = fam.kind[i]
         th = fam.theta[i]
+        if shared[i] > 0 or absorbed[i]:
+            _shared_corner(b, fam, i, shared, around, t_in, t_out, corner_regions)
+            continue
         if kind == STRAIGHT:
             c = verts[i] + r * fam.a1[i]
             k = b.add_disk(c[0], c[1], r, "corner", (f"vertex {i}",))
@@ -283,6 +299,7 @@ def _corners(b: _Builder):
                     ),
                 )
             )
+    _fill_absorbed(b, fam, absorbed, t_in, t_out, corner_regions)
     # where the disks at both ends of an edge touch, the straight side between
     # them becomes a small three-sided region of its own
     edge_regions = []
@@ -309,10 +326,70 @@ def _corners(b: _Builder):
         ring: list[Side] = []
         for i in range(a, z):
             ring.extend(around[i])
-            if not touching[i]:
+            if not touching[i] and not shared[i] > 0:
                 ring.append(Side(None, i, t_out[i], t_in[int(b.next_v[i])]))
         rings.append(ring)
     return rings, corner_regions, edge_regions
+
+
+def _shared_corner(b: _Builder, fam, i, shared, around, t_in, t_out, corner_regions):
+    """Vertex i's part of a disk shared by the two corners of an edge.
+
+    The disk is placed with the edge's first vertex, which gets the corner
+    region on the edge's start; the second vertex gets the one on its end,
+    and the disk's arc in A runs from the tangency point on the first vertex's
+    incoming edge to the one on the second vertex's outgoing edge.
+    """
+    verts = b.verts
+    v = (float(verts[i, 0]), float(verts[i, 1]))
+    e_in, e_out = int(b.prev_v[i]), i
+    if shared[i] > 0:
+        r = float(shared[i])
+        j = int(b.next_v[i])
+        c = verts[i] + r * fam.a1[i]
+        k = b.add_disk(c[0], c[1], r, "corner", (f"edge {e_in}", f"edge {i}", f"edge {j}"))
+        o = (float(c[0]), float(c[1]))
+        ti = b.edge_point(e_in, verts[i] + r * fam.g_in[i])
+        tm = b.edge_point(i, verts[i] + r * fam.g_out[i])
+        tj = b.edge_point(j, verts[j] + r * fam.g_out[j])
+        b.shared_info[j] = (k, o, tm, tj)
+        around.append([Side(k, -1, ti, tj, _sweep(o, ti, tj, fam.theta[i] + fam.theta[j]))])
+        t_in.append(ti)
+        t_out.append(tj)
+        corner_regions.append(
+            (
+                i,
+                (
+                    Side(None, e_out, v, tm),
+                    Side(k, -1, tm, ti, _sweep(o, tm, ti, math.pi - fam.theta[i])),
+                    Side(None, e_in, ti, v),
+                ),
+            )
+        )
+        return
+    # the second vertex: no disk of its own, no arc in A; filled in by
+    # _fill_absorbed once the first vertex has placed the disk
+    around.append([])
+    t_in.append(None)
+    t_out.append(None)
+    corner_regions.append((i, ()))
+
+
+def _fill_absorbed(b: _Builder, fam, absorbed, t_in, t_out, corner_regions):
+    """The corner regions and tangency points of the second vertices of shared disks."""
+    where = {v: q for q, (v, _) in enumerate(corner_regions)}
+    for i in np.nonzero(absorbed)[0].tolist():
+        k, o, tm, tj = b.shared_info[i]
+        v = (float(b.verts[i, 0]), float(b.verts[i, 1]))
+        t_in[i], t_out[i] = tm, tj
+        corner_regions[where[i]] = (
+            i,
+            (
+                Side(None, i, v, tj),
+                Side(k, -1, tj, tm, _sweep(o, tj, tm, math.pi - fam.theta[i])),
+                Side(None, int(b.prev_v[i]), tm, v),
+            ),
+        )
 
 
 def _still_touching(verts, fam, radii, touching, next_v):
@@ -444,11 +521,12 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
             < (starts[best_hole][0], starts[best_hole][2][1])
         )
         if not point_first:
-            pending_holes.pop(0)
-            hole_open[best_hole] = False
-            _, k, p, n = starts[best_hole]
-            join(holes[best_hole], k, p, n)
+            h = pending_holes.pop(0)
+            hole_open[h] = False
+            _, k, p, n = starts[h]
+            join(holes[h], k, p, n)
             continue
+        assert best_point is not None
         q = best_point
         x, y = float(points[q][0]), float(points[q][1])
         r = radii_now[q]
@@ -644,4 +722,5 @@ def pack(region, *, recorder=None, tighten=True) -> Packing:
         extra_splits=b.extra_splits,
         touching_edges=len(edge_regions),
         touching_points=tangent_points,
+        shared_edges=b.shared_edges,
     )
