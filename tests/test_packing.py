@@ -219,3 +219,22 @@ def test_point_hole_keeps_an_edge_from_sharing():
     # only the left-hand edge (3) shares, its disk tangent to edges 2, 3 and 0
     assert [sorted(e) for _, e in _shared_disks(p)] == [[0, 2, 3]]
     assert nonobtuse.triangulate(region).verify().ok(1e-10)
+
+
+@pytest.mark.parametrize("grid", [False, True])
+def test_point_holes_join_each_other_by_tangency(grid):
+    """Point holes hang off the boundary and off each other by tangencies: a bridge
+    only where none can join (a cluster whose every point has a neighbour nearer
+    than the joined polygon).  Random points and a grid (equal distances: ties)."""
+    rng = np.random.default_rng(3)
+    if grid:
+        g = np.linspace(0.1, 0.9, 12)
+        pts = np.array([(x, y) for x in g for y in g])
+    else:
+        pts = rng.uniform(0.02, 0.98, (150, 2))
+    region = nonobtuse.Region([(0, 0), (1, 0), (1, 1), (0, 1)], points=pts)
+    p = check_packing(region)
+    counts = p.counts()
+    assert counts.get("disks_bridge", 0) == len(pts) - p.touching_points
+    assert p.touching_points >= 0.6 * len(pts)
+    assert nonobtuse.triangulate(region).verify().ok(1e-10)

@@ -7,6 +7,7 @@ subdivision (:mod:`.subdivide`), and returns a frozen :class:`Packing`.
 
 from __future__ import annotations
 
+import heapq
 import math
 from collections import deque
 from dataclasses import dataclass, field, replace
@@ -463,16 +464,60 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
         tree = cKDTree(points)
     ids, tangent = [], 0
 
-    def blocked_by_holes(x, r):
+    def blocking_hole(x, r):
+        """A hole not joined yet within reach of the disk (x, r), or None."""
         if hole_arr is None or not hole_open.any():
-            return False
-        d = hole_arr.distances(x)
-        return bool(np.any(hole_open[hole_of] & (d <= r * (1 + 1e-6))))
+            return None
+        d = np.where(hole_open[hole_of], hole_arr.distances(x), np.inf)
+        j = int(np.argmin(d))
+        return int(hole_of[j]) if d[j] <= r * (1 + 1e-6) else None
+
+    # point holes are tried nearest first (a heap keyed by an upper bound on
+    # their distance to the joined polygon, lowered as disks join near them),
+    # so the joined polygon grows inwards from the boundary like a front; one
+    # that cannot join yet waits for what is in its way: a point hole not
+    # joined yet, a hole, or (a tie or a touching point off its side) the
+    # next bridge; it is tried again when that joins
+    waiting: dict[int, set[int]] = {}
+    hole_waiting: dict[int, set[int]] = {}
+    geometry_waiting: set[int] = set()
+    key = np.asarray(to_boundary, dtype=float).copy()
+    heap = [(float(key[q]), q) for q in range(len(points))]
+    heapq.heapify(heap)
+    queued = set(range(len(points)))
+
+    def requeue(items):
+        for u in sorted(items):
+            if pending[u] and u not in queued:
+                heapq.heappush(heap, (float(key[u]), u))
+                queued.add(u)
+
+    def near_disk(c, r):
+        """Lower the keys of the point holes near a new disk (c, r) of the joined polygon."""
+        if tree is None:
+            return
+        for u in tree.query_ball_point(c, 3.0 * r):
+            if pending[u]:
+                d = math.hypot(points[u][0] - c[0], points[u][1] - c[1]) - r
+                if d < key[u]:
+                    key[u] = d
+                    heapq.heappush(heap, (float(d), u))
+                    queued.add(u)
 
     def try_tangent(q):
         x = (float(points[q][0]), float(points[q][1]))
-        reach = _touching_radius(pool, x, q, points, pending, tree)
-        if reach is None or blocked_by_holes(x, reach[0]):
+        reach, blockers = _touching_radius(pool, x, q, points, pending, tree)
+        if reach is None:
+            if blockers:
+                # the nearest one: it is most likely the last one in the way
+                u = min(blockers, key=lambda u: math.dist(points[u], x))
+                waiting.setdefault(u, set()).add(q)
+            else:
+                geometry_waiting.add(q)
+            return False
+        h = blocking_hole(x, reach[0])
+        if h is not None:
+            hole_waiting.setdefault(h, set()).add(q)
             return False
         r, j, t = reach
         k = b.add_disk(x[0], x[1], r, "point", (f"point hole {q}", f"touches side at {t}"))
@@ -483,6 +528,8 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
         pool.replace(j, [before, Side(k, -1, t, t, TWO_PI), after])
         point_radii[q] = r
         pending[q] = False
+        requeue(waiting.pop(q, ()))
+        near_disk(x, r)
         return True
 
     def bridge_radius(q):
@@ -490,56 +537,51 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
         d = np.where(pool.active, arr.distances(points[q]), np.inf)
         return min(float(point_radii[q]), 0.5 * float(d.min()))
 
-    while pending.any() or pending_holes:
-        # tangency joins, nearest first; a join may free its neighbours
-        queue = deque(int(q) for q in np.nonzero(pending)[0])
-        queued = set(queue)
-        while queue:
-            q = queue.popleft()
-            queued.discard(q)
-            if not pending[q] or not try_tangent(q):
+    by_x = sorted(range(len(points)), key=lambda q: (points[q][0], points[q][1]))
+    first = 0
+    while True:
+        # tangency joins; a join frees the point holes waiting for it
+        while heap:
+            d, q = heapq.heappop(heap)
+            if not pending[q] or d > key[q]:
                 continue
-            tangent += 1
-            if tree is not None:
-                near = tree.query_ball_point(points[q], 4.0 * point_radii[q] + 1e-300)
-                for u in sorted(near):
-                    if pending[u] and u not in queued:
-                        queue.append(u)
-                        queued.add(u)
-        left = [int(q) for q in np.nonzero(pending)[0]]
-        if not left and not pending_holes:
+            queued.discard(q)
+            if try_tangent(q):
+                tangent += 1
+        while first < len(by_x) and not pending[by_x[first]]:
+            first += 1
+        if first == len(by_x) and not pending_holes:
             break
-        # bridge the leftmost item not joined yet
-        radii_now = {q: bridge_radius(q) for q in left}
-        best_point = min(
-            left, key=lambda q: (points[q][0] - radii_now[q], points[q][1]), default=None
-        )
-        best_hole = pending_holes[0] if pending_holes else None
-        point_first = best_point is not None and (
-            best_hole is None
-            or (points[best_point][0] - radii_now[best_point], points[best_point][1])
-            < (starts[best_hole][0], starts[best_hole][2][1])
-        )
-        if not point_first:
-            h = pending_holes.pop(0)
+        # bridge the leftmost item not joined yet: the hole, or the point hole
+        # of least x at its bridge-sized radius (every other point hole lies
+        # right of that point, so outside the half-plane holding the bridge)
+        q = by_x[first] if first < len(by_x) else -1
+        r = bridge_radius(q) if q >= 0 else 0.0
+        h = pending_holes[0] if pending_holes else -1
+        if h >= 0 and (
+            q < 0 or (starts[h][0], starts[h][2][1]) <= (points[q][0] - r, points[q][1])
+        ):
+            pending_holes.pop(0)
             hole_open[h] = False
             _, k, p, n = starts[h]
             join(holes[h], k, p, n)
-            continue
-        assert best_point is not None
-        q = best_point
-        x, y = float(points[q][0]), float(points[q][1])
-        r = radii_now[q]
-        if not r > 0:
-            raise ConstructionError(f"point hole {q} has no room for a disk")
-        point_radii[q] = r
-        pending[q] = False
-        k = b.add_disk(x, y, r, "point", (f"point hole {q}",))
-        p = (x - r, y)
-        ring = [Side(k, -1, p, p, TWO_PI)]
-        ids.append(b.open_region(ring))
-        pool.disks = b.disk_array
-        join(ring, 0, p, (-1.0, 0.0))
+            requeue(hole_waiting.pop(h, ()))
+        else:
+            x, y = float(points[q][0]), float(points[q][1])
+            if not r > 0:
+                raise ConstructionError(f"point hole {q} has no room for a disk")
+            point_radii[q] = r
+            pending[q] = False
+            k = b.add_disk(x, y, r, "point", (f"point hole {q}",))
+            p = (x - r, y)
+            ring = [Side(k, -1, p, p, TWO_PI)]
+            ids.append(b.open_region(ring))
+            pool.disks = b.disk_array
+            join(ring, 0, p, (-1.0, 0.0))
+            requeue(waiting.pop(q, ()))
+            near_disk((x, y), r)
+        requeue(geometry_waiting)
+        geometry_waiting.clear()
     return pool.ordered(), ids, tangent
 
 
@@ -554,7 +596,8 @@ def _touching_radius(pool, x, q, points, pending, tree):
     Safe: its nearest side is nearer than the next one by a margin (a single
     tangency), the touching point lies inside the side, and every point hole
     not joined yet keeps :data:`POINT_ROOM` of its distance to q free.  (The
-    caller checks the holes not joined yet.)  Returns (radius, side, point).
+    caller checks the holes not joined yet.)  Returns ((radius, side, point),
+    ()) or (None, the point holes not joined yet that are in the way).
     """
     arr = pool.arrays()
     d = np.where(pool.active, arr.distances(x), np.inf)
@@ -562,17 +605,17 @@ def _touching_radius(pool, x, q, points, pending, tree):
     j = int(order[0])
     r = float(d[j])
     if not (0 < r < np.inf):
-        return None
-    if len(order) > 1 and d[order[1]] <= r * (1 + 1e-6):
-        return None
+        return None, ()
     if tree is not None:
-        near = tree.query_ball_point(x, r / (1 - POINT_ROOM))
-        if any(pending[u] and u != q for u in near):
-            return None
+        near = [u for u in tree.query_ball_point(x, r / (1 - POINT_ROOM)) if pending[u] and u != q]
+        if near:
+            return None, sorted(near)
+    if len(order) > 1 and d[order[1]] <= r * (1 + 1e-6):
+        return None, ()
     t = tangency_point(arr, j, x, r)
     if not _within(arr, j, t):
-        return None
-    return r, j, t
+        return None, ()
+    return (r, j, t), ()
 
 
 def _admissible(sides):
