@@ -52,10 +52,9 @@ def test_named_shapes(name):
     "uid, region", list(cgshop_instances()), ids=lambda v: v if isinstance(v, str) else ""
 )
 def test_cgshop_instances(uid, region):
-    # polygons stay within 40 triangles per vertex (about 26 in the median); point
-    # sets cost more: each point hole brings a disk and a bridge (four more sides)
-    bound = 50.0 if uid.startswith("point-set") else 40.0
-    mesh, cert = check(region, per_vertex=bound)
+    # within the 40 triangles per vertex in every category (about 23 in
+    # the median, 29 at most; point holes mostly join by tangency, two sides each)
+    mesh, cert = check(region, per_vertex=40.0)
     assert cert.max_angle_excess <= ANGLE_TOL
 
 
