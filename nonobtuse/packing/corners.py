@@ -474,15 +474,29 @@ def shared_corner_disks(verts, fam: CornerFamilies, radii, touching, next_v, pre
         disk_c[:, 0] - disk_r, disk_c[:, 1] - disk_r, disk_c[:, 0] + disk_r, disk_c[:, 1] + disk_r
     )
     dtree = shapely.STRtree(boxes)
+    # candidates whose disks' boxes meet: a shared disk must keep off the
+    # shared disks chosen before it
+    grow = rr * (1 + slack)
+    cboxes = shapely.box(
+        centres[:, 0] - grow, centres[:, 1] - grow, centres[:, 0] + grow, centres[:, 1] + grow
+    )
+    qa, qb = shapely.STRtree(cboxes).query(cboxes, predicate="intersects")
+    meets: dict[int, list[int]] = {}
+    for x, y in zip(qa.tolist(), qb.tolist(), strict=True):
+        if x != y:
+            meets.setdefault(x, []).append(y)
+    taken = np.zeros(len(idx), bool)
     used = np.zeros(n, bool)
-    chosen: list[tuple[np.ndarray, float]] = []
     for q in np.nonzero(ok)[0].tolist():
         i = int(idx[q])
         j = int(j_of[i])
         if used[i] or used[j]:
             continue
         c, r = centres[q], float(rr[q])
-        if any(math.dist(c, c2) < (r + r2) * (1 + slack) for c2, r2 in chosen):
+        if any(
+            taken[y] and math.dist(c, centres[y]) < (r + rr[y]) * (1 + slack)
+            for y in meets.get(q, ())
+        ):
             continue
         near = dtree.query(shapely.Point(c).buffer(r * (1 + slack), 8).envelope)
         shrink: dict[int, float] = {}
@@ -520,5 +534,5 @@ def shared_corner_disks(verts, fam: CornerFamilies, radii, touching, next_v, pre
             radii[w] = min(radii[w], rho)
         shared[i] = r
         used[i] = used[j] = True
-        chosen.append((c, r))
+        taken[q] = True
     return radii, shared
