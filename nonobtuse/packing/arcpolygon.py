@@ -65,24 +65,45 @@ class SideArrays:
 
     def __init__(self, sides, disks, edge_normals):
         m = len(sides)
-        self.is_arc = np.fromiter((s.disk is not None for s in sides), bool, m)
-        self.start = np.array([s.start for s in sides], dtype=float).reshape(m, 2)
-        self.end = np.array([s.end for s in sides], dtype=float).reshape(m, 2)
-        self.sweep = np.fromiter((s.sweep for s in sides), float, m)
-        dk = np.fromiter((s.disk if s.disk is not None else -1 for s in sides), np.int64, m)
-        ek = np.fromiter((s.edge for s in sides), np.int64, m)
-        self.obj = np.where(self.is_arc, dk, -1 - ek)
+        # one pass over the sides into one float table (disk and edge indices are
+        # exact in float64), then column copies
+        rows = np.array(
+            [(*s.start, *s.end, s.sweep, -1 if s.disk is None else s.disk, s.edge) for s in sides],
+            dtype=float,
+        ).reshape(m, 7)
+        self.start = rows[:, 0:2].copy()
+        self.end = rows[:, 2:4].copy()
+        self.sweep = rows[:, 4].copy()
+        dk = rows[:, 5].astype(np.int64)
+        ek = rows[:, 6].astype(np.int64)
+        arc = self.is_arc = dk >= 0
+        self.obj = np.where(arc, dk, -1 - ek)
         self.centre = np.zeros((m, 2))
         self.radius = np.zeros(m)
         self.normal = np.zeros((m, 2))
-        if self.is_arc.any():
-            d = disks[dk[self.is_arc]]
-            self.centre[self.is_arc] = d[:, :2]
-            self.radius[self.is_arc] = d[:, 2]
-        if (~self.is_arc).any():
-            self.normal[~self.is_arc] = edge_normals[ek[~self.is_arc]]
+        if arc.any():
+            d = disks[dk[arc]]
+            self.centre[arc] = d[:, :2]
+            self.radius[arc] = d[:, 2]
+        if not arc.all():
+            self.normal[~arc] = edge_normals[ek[~arc]]
         rel = self.start - self.centre
-        self.angle0 = np.where(self.is_arc, np.arctan2(rel[:, 1], rel[:, 0]), 0.0)
+        self.angle0 = np.where(arc, np.arctan2(rel[:, 1], rel[:, 0]), 0.0)
+
+    def take(self, idx):
+        """The arrays of the sides ``idx`` (in that order), gathered from these rows."""
+        out = object.__new__(SideArrays)
+        for f in SideArrays.__slots__:
+            setattr(out, f, getattr(self, f)[idx])
+        return out
+
+    @staticmethod
+    def concat(parts):
+        """The arrays of the sides of ``parts`` one after the other."""
+        out = object.__new__(SideArrays)
+        for f in SideArrays.__slots__:
+            setattr(out, f, np.concatenate([getattr(p, f) for p in parts]))
+        return out
 
     def __len__(self):
         return len(self.is_arc)
@@ -101,28 +122,7 @@ class SideArrays:
 
     def distances(self, x):
         """Distance from point ``x`` to every side (as a curve; negative inside an arc's disk)."""
-        x = np.asarray(x, dtype=float)
-        out = np.empty(len(self))
-        seg = ~self.is_arc
-        if seg.any():
-            a = self.start[seg]
-            ab = self.end[seg] - a
-            ax = x - a
-            t = np.clip(
-                np.einsum("ij,ij->i", ax, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300),
-                0,
-                1,
-            )
-            out[seg] = np.hypot(*(ax - t[:, None] * ab).T)
-        arc = self.is_arc
-        if arc.any():
-            idx = np.nonzero(arc)[0]
-            c = self.centre[idx]
-            d = np.hypot(x[0] - c[:, 0], x[1] - c[:, 1])
-            inside = self.in_arc(idx, np.broadcast_to(x, (len(idx), 2)))
-            ends = np.minimum(np.hypot(*(x - self.start[idx]).T), np.hypot(*(x - self.end[idx]).T))
-            out[idx] = np.where(inside, d - self.radius[idx], ends)
-        return out
+        return SideDistances(self)(x)
 
     def point_at(self, idx, frac):
         """Points at fractions ``frac`` along sides ``idx`` (by length)."""
@@ -137,6 +137,53 @@ class SideArrays:
                 (np.cos(ang), np.sin(ang))
             )
         return pts
+
+
+class SideDistances:
+    """Distances from points to the sides of a :class:`SideArrays`.
+
+    The per-side terms (segment directions and squared lengths) are computed
+    once, for queries of many points: ``SideDistances(arr)(x)`` equals
+    ``arr.distances(x)``, and :meth:`pairs` measures point i to side
+    ``rows[i]`` for many pairs in one go.
+    """
+
+    __slots__ = ("arr", "ab", "ab2")
+
+    def __init__(self, arr: SideArrays):
+        self.arr = arr
+        self.ab = arr.end - arr.start
+        self.ab2 = np.maximum(np.einsum("ij,ij->i", self.ab, self.ab), 1e-300)
+
+    def __call__(self, x):
+        m = len(self.arr)
+        return self.pairs(np.broadcast_to(np.asarray(x, dtype=float), (m, 2)), np.arange(m))
+
+    def pairs(self, x, rows):
+        """Distance from each point ``x[i]`` to side ``rows[i]`` (as a curve; negative
+        inside an arc's disk)."""
+        arr = self.arr
+        out = np.empty(len(rows))
+        arc = arr.is_arc[rows]
+        seg = np.nonzero(~arc)[0]
+        if len(seg):
+            r = rows[seg]
+            ax, ab = x[seg] - arr.start[r], self.ab[r]
+            t = np.minimum(np.maximum(np.einsum("ij,ij->i", ax, ab) / self.ab2[r], 0.0), 1.0)
+            p = ax - t[:, None] * ab
+            out[seg] = np.hypot(p[:, 0], p[:, 1])
+        arc = np.nonzero(arc)[0]
+        if len(arc):
+            r, xa = rows[arc], x[arc]
+            c = arr.centre[r]
+            dx, dy = xa[:, 0] - c[:, 0], xa[:, 1] - c[:, 1]
+            # the point's direction lies within the arc: the nearest point is on it
+            off = (arr.angle0[r] - np.arctan2(dy, dx)) % TWO_PI
+            inside = (off <= arr.sweep[r]) | (off >= TWO_PI)
+            ds, de = xa - arr.start[r], xa - arr.end[r]
+            ends = np.minimum(np.hypot(ds[:, 0], ds[:, 1]), np.hypot(de[:, 0], de[:, 1]))
+            out[arc] = np.where(inside, np.hypot(dx, dy) - arr.radius[r], ends)
+        return out
 
 
 def split_side(side: Side, t, centre=None):

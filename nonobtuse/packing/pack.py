@@ -645,52 +645,87 @@ def _awkward_side(sides):
 def _subdivide(b: _Builder, big, big_id):
     """Split arc polygons until each has at most four sides (Lemma 1).
 
+    Breadth first: every region of one level is checked (stage 2 on the
+    four-sided ones), the split disks of those to split are searched for
+    together (:func:`.subdivide.find_split_disks`), and then the regions are
+    split in queue order, so that disks and regions are numbered as if one at
+    a time.  A piece's side arrays are its parent's rows plus three new ones.
+
     A four-sided region that none of the stage 2 constructions can take (a
     straight or reflex side in an uncentred configuration, rare) is split once
     more by the disk tangent to that side and its two neighbours; the two
     three-sided pieces always triangulate and the four-sided one is retried.
     """
-    final = []
+    from .subdivide import find_split_disks, gather_rows, no_disk_message, piece_rows
+
+    final: list[tuple[tuple[Side, ...], int, Any]] = []
     b.extra_splits = 0
-    queue = deque([(big, big_id, False)])
     guard = 0
     limit = 100 * (len(b.verts) + len(b.region.points) + 10)
+    # the queue holds (sides, where their arrays are in `table`, region id);
+    # one level of the recursion is the queue's contents at a time
+    queue: deque[tuple[Any, Any, int]] = deque([(big, None, big_id)])
+    table: SideArrays | None = None
     while queue:
-        sides, rid, forced = queue.popleft()
-        prefer = None
-        if not forced and _admissible(sides):
-            done = None if len(sides) == 3 else _stage2(b, sides)
-            if done is None or done[0] is not None:
-                final.append((tuple(sides), rid, done))
+        level = list(queue)
+        queue.clear()
+        done: dict[int, Any] = {}
+        jobs, prefer = [], []
+        for i, (sides, _, _) in enumerate(level):
+            p = None
+            if _admissible(sides):
+                tris = None if len(sides) == 3 else _stage2(b, sides)
+                if tris is None or tris[0] is not None:
+                    done[i] = tris
+                    continue
+                p = _awkward_side(sides)
+                b.extra_splits += 1
+            jobs.append(i)
+            prefer.append(p)
+        if not jobs:
+            final.extend((tuple(sides), rid, done[i]) for i, (sides, _, rid) in enumerate(level))
+            continue
+        if table is None:
+            arr = b.arrays(big)
+        else:
+            arr = table.take(gather_rows([level[i][1] for i in jobs]))
+        sizes = [len(level[i][0]) for i in jobs]
+        offsets = np.concatenate(([0], np.cumsum(sizes, dtype=np.int64)))
+        found = find_split_disks(arr, offsets, [m <= 4 for m in sizes], prefer)
+        new_sides: list[Side] = []
+        job = {i: q for q, i in enumerate(jobs)}
+        for i, (sides, _, rid) in enumerate(level):
+            if i in done:
+                final.append((tuple(sides), rid, done[i]))
                 continue
-            prefer = _awkward_side(sides)
-            b.extra_splits += 1
-        guard += 1
-        if guard > limit:
-            raise ConstructionError("subdivision does not terminate")
-        arr = b.arrays(sides)
-        try:
-            disk, touch = find_split_disk(arr, allow_consecutive=len(sides) <= 4, prefer=prefer)
-        except ConstructionError:
-            if len(sides) <= 4:
-                raise
-            # No disk on three non-consecutive sides was found (a polygon whose
-            # arcs sweep more than pi can hide it from the samples): a disk on
-            # three consecutive sides still cuts off two three-sided regions and
-            # leaves a smaller polygon; the loop guard bounds the retries.
-            disk, touch = find_split_disk(arr, allow_consecutive=True)
-        k = len(b.disks)
-        pieces, _ = split_polygon(sides, arr, k, disk, touch)
-        b.add_disk(
-            disk[0],
-            disk[1],
-            disk[2],
-            "split",
-            tuple(_describe(sides[j]) for j in touch),
-            tuple(piece_sizes(sorted(int(j) for j in touch), len(sides))),
-        )
-        b.close_region(rid)
-        queue.extend((piece, b.open_region(piece), False) for piece in pieces)
+            guard += 1
+            if guard > limit:
+                raise ConstructionError("subdivision does not terminate")
+            q = job[i]
+            first, m = int(offsets[q]), sizes[q]
+            res = found[q]
+            if res is None:
+                if m <= 4:
+                    raise ConstructionError(no_disk_message(m))
+                # No disk on three non-consecutive sides was found (a polygon whose
+                # arcs sweep more than pi can hide it from the samples): a disk on
+                # three consecutive sides still cuts off two three-sided regions and
+                # leaves a smaller polygon; the loop guard bounds the retries.
+                res = find_split_disk(arr.take(np.arange(first, first + m)), allow_consecutive=True)
+            disk, touch = res
+            k = len(b.disks)
+            pieces, _ = split_polygon(sides, arr, k, disk, touch, first)
+            # the event's labels only when someone listens
+            touches = tuple(_describe(sides[j]) for j in touch) if b.rec is not None else ()
+            counts = piece_sizes(sorted(int(j) for j in touch), m) if b.rec is not None else ()
+            b.add_disk(disk[0], disk[1], disk[2], "split", touches, tuple(counts))
+            b.close_region(rid)
+            rows = piece_rows(pieces, first, m, touch, len(arr) + len(new_sides))
+            for piece, r in zip(pieces, rows, strict=True):
+                new_sides += (piece[0], piece[-2], piece[-1])
+                queue.append((piece, r, b.open_region(piece)))
+        if new_sides:
+            table = SideArrays.concat((arr, b.arrays(new_sides)))
     return final
 
 
