@@ -31,7 +31,17 @@ from .corners import (
     tighten_edges,
 )
 from .holes import SidePool, bridge_chain, first_hit, leftmost_point
-from .subdivide import _within, find_split_disk, piece_sizes, split_polygon, tangency_point
+from .subdivide import (
+    _within,
+    find_split_disk,
+    find_split_disks,
+    gather_rows,
+    no_disk_message,
+    piece_rows,
+    piece_sizes,
+    split_polygon,
+    tangency_point,
+)
 
 TWO_PI = 2.0 * math.pi
 
@@ -656,8 +666,6 @@ def _subdivide(b: _Builder, big, big_id):
     more by the disk tangent to that side and its two neighbours; the two
     three-sided pieces always triangulate and the four-sided one is retried.
     """
-    from .subdivide import find_split_disks, gather_rows, no_disk_message, piece_rows
-
     final: list[tuple[tuple[Side, ...], int, Any]] = []
     b.extra_splits = 0
     guard = 0
