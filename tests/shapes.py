@@ -12,7 +12,7 @@ Every shape here is deterministic and valid by construction:
 
 from __future__ import annotations
 
-import os
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
@@ -298,40 +298,9 @@ SHAPES: dict[str, Callable[[], Region]] = {
 # CG:SHOP 2025 instances
 # --------------------------------------------------------------------------
 
-CGSHOP_CATEGORIES = (
-    "ortho",
-    "simple-polygon",
-    "point-set",
-    "simple-polygon-exterior",
-    "simple-polygon-exterior-20",
-)
-
-
-def shared_dir() -> Path:
-    """The ``shared`` directory holding ``benchmarks/cgshop2025``.
-
-    ``$NONOBTUSE_SHARED`` if set, else the first ``shared`` directory found
-    walking up from this file.  Raises ``FileNotFoundError`` (tests must fail,
-    not skip, without the benchmarks).
-    """
-    env = os.environ.get("NONOBTUSE_SHARED")
-    if env:
-        candidates = [Path(env)]
-    else:
-        candidates = [p / "shared" for p in Path(__file__).resolve().parents]
-    for c in candidates:
-        if (c / "benchmarks" / "cgshop2025" / "instances").is_dir():
-            return c
-    raise FileNotFoundError(
-        "no shared/benchmarks/cgshop2025/instances directory found (looked in "
-        + ", ".join(str(c) for c in candidates)
-        + "); set NONOBTUSE_SHARED to the directory holding benchmarks/"
-    )
-
-
-def cgshop_category(uid: str) -> str:
-    """The category of an instance uid, e.g. ``simple-polygon-exterior-20``."""
-    return uid.rsplit("_", 2)[0]
+# one finder of the shared benchmark data for the tests and the benchmarks
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from common import cgshop_category, shared_dir  # noqa: E402
 
 
 def cgshop_files(
