@@ -570,15 +570,7 @@ class StepRenderer:
             )
             ax.draw_artist(marks)
             marks.remove()
-        text = fig.text(
-            0.01,
-            1.0 - 0.02,
-            self._caption(state),
-            ha="left",
-            va="top",
-            fontsize=8,
-            family="monospace",
-        )
+        text = self._add_caption(state)
         fig.draw_artist(text)
         text.remove()
         for a in artists:
@@ -609,16 +601,15 @@ class StepRenderer:
                 ax.add_patch(a)
         for t in list(self.figure.texts):
             t.remove()
-        self.figure.text(
-            0.01,
-            1.0 - 0.02,
-            self._caption(state),
-            ha="left",
-            va="top",
-            fontsize=8,
+        self._add_caption(state)
+        self.canvas.draw()
+
+    def _add_caption(self, state):
+        """The state's caption at the figure's top left (both render paths)."""
+        return self.figure.text(
+            0.01, 1.0 - 0.02, self._caption(state), ha="left", va="top", fontsize=8,
             family="monospace",
         )
-        self.canvas.draw()
 
     def _png(self) -> bytes:
         from PIL import Image
