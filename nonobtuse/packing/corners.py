@@ -498,7 +498,8 @@ def shared_corner_disks(verts, fam: CornerFamilies, radii, touching, next_v, pre
             for y in meets.get(q, ())
         ):
             continue
-        near = dtree.query(shapely.Point(c).buffer(r * (1 + slack), 8).envelope)
+        reach = r * (1 + slack)
+        near = dtree.query(shapely.box(c[0] - reach, c[1] - reach, c[0] + reach, c[1] + reach))
         shrink: dict[int, float] = {}
         fine = True
         for k in near.tolist():
