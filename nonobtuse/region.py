@@ -232,20 +232,9 @@ def _as_float_array(obj: Any, what: str) -> np.ndarray:
 def _clean_ring(obj: Any, r: int, name: str | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Convert ring ``r`` and drop duplicates; return the coordinates and their input indices."""
     name = _ring_name(r) if name is None else name
-    arr = _as_float_array(obj, name)
+    arr = _coordinate_rows(obj, name, "an (n, 2) array of vertex coordinates", f"{name} vertex")
     if arr.size == 0:
         raise InvalidRegionError(f"{name} has fewer than 3 distinct vertices (it is empty)")
-    if arr.ndim != 2 or arr.shape[1] != 2:
-        raise InvalidRegionError(
-            f"{name}: expected an (n, 2) array of vertex coordinates, got shape {arr.shape}"
-        )
-    bad = np.flatnonzero(~np.isfinite(arr).all(axis=1))
-    if bad.size:
-        k = int(bad[0])
-        raise InvalidRegionError(
-            f"{name} vertex {k}: non-finite coordinate {_fmt(arr[k, 0], arr[k, 1])}"
-        )
-    arr += 0.0  # -0.0 becomes 0.0, so equal points have equal bits
     keep = np.ones(len(arr), dtype=bool)
     keep[1:] = np.any(arr[1:] != arr[:-1], axis=1)
     index = np.flatnonzero(keep)
@@ -270,20 +259,26 @@ def _clean_points(obj: Any) -> np.ndarray:
     """Convert the point holes to a fresh ``(k, 2)`` float64 array."""
     if obj is None:
         return np.empty((0, 2))
-    arr = _as_float_array(obj, "point holes")
+    arr = _coordinate_rows(obj, "point holes", "a (k, 2) array of coordinates", "point hole")
+    return arr if arr.size else np.empty((0, 2))
+
+
+def _coordinate_rows(obj: Any, name: str, expected: str, row: str) -> np.ndarray:
+    """A fresh float64 array of finite (x, y) rows (or an empty array), -0.0 made 0.0.
+
+    ``name`` and ``expected`` describe the whole array in errors, ``row`` each
+    of its rows ("point hole" gives "point hole 3: non-finite coordinate ...").
+    """
+    arr = _as_float_array(obj, name)
     if arr.size == 0:
-        return np.empty((0, 2))
+        return arr
     if arr.ndim != 2 or arr.shape[1] != 2:
-        raise InvalidRegionError(
-            f"point holes: expected a (k, 2) array of coordinates, got shape {arr.shape}"
-        )
+        raise InvalidRegionError(f"{name}: expected {expected}, got shape {arr.shape}")
     bad = np.flatnonzero(~np.isfinite(arr).all(axis=1))
     if bad.size:
         k = int(bad[0])
-        raise InvalidRegionError(
-            f"point hole {k}: non-finite coordinate {_fmt(arr[k, 0], arr[k, 1])}"
-        )
-    arr += 0.0
+        raise InvalidRegionError(f"{row} {k}: non-finite coordinate {_fmt(arr[k, 0], arr[k, 1])}")
+    arr += 0.0  # -0.0 becomes 0.0, so equal points have equal bits
     return arr
 
 
