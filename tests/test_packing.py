@@ -32,6 +32,7 @@ def check_packing(region):
     p = nonobtuse.pack(region)
     scale = _scale(region)
     tol = REL * scale + 64 * 2.2e-16 * np.abs(region.outer).max()
+    touch_tol = 8 * 2.2e-16 * (np.abs(region.outer).max() + scale)
     disks = p.disks
     assert disks.shape[1] == 3 and np.all(disks[:, 2] > 0)
     # every disk lies inside P
@@ -63,6 +64,13 @@ def check_packing(region):
                 else:
                     off = abs(math.dist(q, disks[s.disk, :2]) - disks[s.disk, 2])
                 assert off <= tol, f"region {k} side {j}: end point off its side by {off}"
+        # disks meeting at a tangency point touch to rounding (a gap of 1e-12 of
+        # their radii already bends the right angles there beyond stage 2's slack)
+        for s, t in zip(sides, sides[1:] + sides[:1], strict=True):
+            if s.disk is not None and t.disk is not None and s.disk != t.disk:
+                gap = math.dist(disks[s.disk, :2], disks[t.disk, :2])
+                gap -= disks[s.disk, 2] + disks[t.disk, 2]
+                assert abs(gap) <= touch_tol, f"region {k}: disks {s.disk}, {t.disk} miss by {gap}"
         area_regions += p.region_area(k)
     total = area_regions + float(np.sum(np.pi * disks[:, 2] ** 2))
     assert total == pytest.approx(region.area, rel=1e-9), "disk and region areas add up to P"
@@ -238,3 +246,14 @@ def test_point_holes_join_each_other_by_tangency(grid):
     assert counts.get("disks_bridge", 0) == len(pts) - p.touching_points
     assert p.touching_points >= 0.6 * len(pts)
     assert nonobtuse.triangulate(region).verify().ok(1e-10)
+
+
+def test_tightened_corner_disks_touch_to_rounding():
+    # corner disks grown to touch come from a quadratic whose coefficients
+    # cancel: unpolished, disks here missed each other by 1e-12 of their radii
+    # and a three-arc region failed its nonobtuse check
+    a = np.linspace(0, 2 * np.pi, 700, endpoint=False)
+    r = 10 + 1.5 * np.sin(7 * a) + 0.8 * np.cos(13 * a + 0.3)
+    ring = np.round(np.column_stack([r * np.cos(a), r * np.sin(a)]), 3)
+    p = check_packing(nonobtuse.Region(ring))
+    assert p.touching_edges > 50

@@ -318,6 +318,28 @@ def _smallest_positive_root(a, b, c):
     return min(roots) if roots else None
 
 
+def _polish_touching(r, v, a, c, rho):
+    """Newton on |v + r a - c| = r + rho from the quadratic's root r.
+
+    The quadratic's coefficients cancel (its root can be off by 1e-12
+    relative), and a tangency missed by that much bends the right angles of
+    the regions at the tangency point beyond the stage 2 slack.
+    """
+    for _ in range(4):
+        dx, dy = v[0] + r * a[0] - c[0], v[1] + r * a[1] - c[1]
+        d = math.hypot(dx, dy)
+        if not d > 0:
+            break
+        slope = (dx * a[0] + dy * a[1]) / d - 1.0
+        if slope == 0.0:
+            break
+        step = (d - r - rho) / slope
+        r -= step
+        if abs(step) <= 4 * 2.220446049250313e-16 * r:
+            break
+    return float(r) if r > 0 else None
+
+
 def tighten_edges(verts, fam: CornerFamilies, radii, largest, next_v, prev_v, points=None):
     """Grow corner disks so that the two disks at the ends of an edge touch.
 
@@ -396,6 +418,8 @@ def tighten_edges(verts, fam: CornerFamilies, radii, largest, next_v, prev_v, po
         af = _edge_direction(fam, free, free == a)
         w = verts[free] - cf
         r = _smallest_positive_root(af @ af - 1.0, af @ w - radii[fixed], w @ w - radii[fixed] ** 2)
+        if r is not None:
+            r = _polish_touching(r, verts[free], af, cf, radii[fixed])
         if r is None or r > largest[free] or r < radii[free]:
             continue
         if not clear_of_other_side(free, r, free == a) or not footprints_ordered(free, r):
