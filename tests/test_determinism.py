@@ -43,10 +43,10 @@ CASES = {
 
 #: (triangles, digest of the combinatorics) per case
 PINS: dict[str, tuple[int, str]] = {
-    "holes-10-s0": (2217, "c1dde967774e74ec"),
-    "simple-300-s0": (8286, "8bd0e2b493fcd873"),
-    "simple-300-s1": (7990, "fe1d51a5568b7927"),
-    "star-300-s2": (7575, "203fbac0e6665178"),
+    "holes-10-s0": (1855, "a8dc2dfeb2c8d4ef"),
+    "simple-300-s0": (7146, "2f5adede1cc3cdab"),
+    "simple-300-s1": (6787, "4c533dfe666f364e"),
+    "star-300-s2": (6637, "89bc9beeea79377b"),
 }
 
 

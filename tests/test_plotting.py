@@ -103,7 +103,7 @@ def test_sampled_arcs_do_not_repeat_end_points(holes_history):
 def test_big_mesh_draws():
     # a mesh of more than 10^4 triangles goes through the collection code paths
     # (no per-triangle artists; how long it takes is for the benchmarks)
-    a = np.linspace(0, 2 * np.pi, 500, endpoint=False)
+    a = np.linspace(0, 2 * np.pi, 700, endpoint=False)
     r = 10 + 1.5 * np.sin(7 * a) + 0.8 * np.cos(13 * a + 0.3)
     ring = np.round(np.column_stack([r * np.cos(a), r * np.sin(a)]), 3)
     tri = certified(nonobtuse.triangulate(ring))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import shapes
 
 import nonobtuse
 from nonobtuse.triangulation import simplify as simp
@@ -119,11 +120,87 @@ def plain_simplify(points, triangles, kinds, protected, passes=2):
             break
     # the boundary pass is simplify's own (one code path), then one more sweep
     before = len(triangles)
-    points, triangles, kinds, keep = simp._boundary_sweep(points, triangles, kinds, protected)
+    points, triangles, kinds, keep, _ = simp._boundary_sweep(points, triangles, kinds, protected)
     protected = protected[keep]
     if len(triangles) < before:
         points, triangles, kinds, keep = plain_sweep(points, triangles, kinds, protected)
     return points, triangles, list(kinds)
+
+
+def plain_link(v, around, tris, protected):
+    """The link of v as a counter-clockwise cycle of points, or None (v protected, on the
+    boundary, next to a degenerate triangle, or with a star of the wrong size)."""
+    star = around[v]
+    if protected[v] or not 3 <= len(star) <= simp.MAX_STAR:
+        return None
+    if any(len(set(tris[k])) < 3 for k in star):
+        return None
+    nxt = {}
+    for k in star:
+        a, b, c = tris[k]
+        x, y = (b, c) if a == v else (c, a) if b == v else (a, b)
+        nxt[x] = y
+    if len(nxt) != len(star):
+        return None
+    order = [next(iter(nxt))]
+    while len(order) < len(star) and order[-1] in nxt:
+        order.append(nxt[order[-1]])
+    if len(order) != len(star) or nxt.get(order[-1]) != order[0] or len(set(order)) != len(order):
+        return None
+    return order
+
+
+def plain_pair_sweep(points, triangles, kinds, protected, dirty):
+    """One round of pairs, pair by pair over Python lists (the reference of _pair_sweep).
+
+    Every edge uv, u < v, of two points inside with an end dirty: the polygon of the
+    union of their stars (u's link from after v round to before it, then v's link
+    between the two common neighbours), solved by the plain programme; the pairs
+    that can go are taken in the order of (u, v) unless a triangle of theirs has gone.
+    """
+    pts = [tuple(p) for p in np.asarray(points, float).tolist()]
+    tris = [tuple(t) for t in np.asarray(triangles).tolist()]
+    around = [[] for _ in pts]
+    for k, t in enumerate(tris):
+        for v in t:
+            around[v].append(k)
+    links = [plain_link(v, around, tris, protected) for v in range(len(pts))]
+    found = []
+    for u, lu in enumerate(links):
+        for v in lu or ():
+            lv = links[v]
+            if v < u or lv is None or not (dirty[u] or dirty[v]):
+                continue
+            j, i = lu.index(v), lv.index(u)
+            du, dv = len(lu), len(lv)
+            if lu[(j + 1) % du] != lv[(i - 1) % dv] or lu[(j - 1) % du] != lv[(i + 1) % dv]:
+                continue  # the links do not meet at the apexes of the triangles on uv
+            polygon = [lu[(j + 1 + s) % du] for s in range(du - 1)]
+            polygon += [lv[(i + 2 + s) % dv] for s in range(dv - 3)]
+            if not 3 <= len(polygon) <= simp.MAX_PAIR or len(set(polygon)) != len(polygon):
+                continue
+            solved = plain_triangulation([pts[w] for w in polygon])
+            if solved is not None:
+                found.append((u, v, [tuple(polygon[c] for c in t) for t in solved]))
+    alive = [True] * len(tris)
+    new = []
+    for u, v, triangulation in sorted(found, key=lambda f: f[:2]):
+        star = around[u] + around[v]
+        if all(alive[k] for k in star):
+            for k in star:
+                alive[k] = False
+            new += triangulation
+    keep = [k for k, a in enumerate(alive) if a]
+    kept = [tris[k] for k in keep] + new
+    labels = [kinds[k] for k in keep] + [simp.SIMPLIFIED] * len(new)
+    used = np.zeros(len(pts), bool)
+    used[[u for t in kept for u in t]] = True
+    used |= protected
+    touched = np.zeros(len(pts), bool)
+    touched[[u for t in new for u in t]] = True
+    index = np.cumsum(used) - 1
+    kept = np.array(kept, dtype=np.int64).reshape(-1, 3)
+    return np.asarray(points, float)[used], index[kept], labels, used, touched[used]
 
 
 # --------------------------------------------------------------------------
@@ -254,7 +331,7 @@ def test_sweep_matches_the_plain_sweep(seed, few, monkeypatch):
     protected = rng.uniform(size=len(pts)) < 0.2
     kinds = np.array([f"k{t % 3}" for t in range(len(tris))], dtype=object)
     passes = int(rng.integers(1, 4))
-    got = simp.simplify(pts, tris, kinds, protected, passes=passes)
+    got = simp.simplify(pts, tris, kinds, protected, passes=passes, pairs=False)
     want = plain_simplify(pts, tris, kinds, protected, passes=passes)
     assert len(want[0]) < len(pts)  # some points go
     assert got[0].tobytes() == want[0].tobytes()
@@ -282,3 +359,110 @@ def test_star_solvers_match_the_plain_programme():
             got[s] = [tuple(x) for x in t]
         assert got == want, d
     assert triangulable > 20  # the stars are not all hopeless
+
+
+def two_points_in_a_quadrilateral(outer, u, v):
+    """A quadrilateral ABCD (protected) with two points u, v inside on an edge uv.
+
+    u's link is A, B, v, D and v's is B, C, D, u: the union of their stars is ABCD.
+    """
+    pts = np.array([*outer, u, v], dtype=float)
+    tris = [(0, 1, 4), (1, 5, 4), (1, 2, 5), (2, 3, 5), (3, 4, 5), (3, 0, 4)]
+    return pts, tris, [True] * 4 + [False] * 2
+
+
+def test_a_pair_goes_where_neither_point_goes_alone():
+    # u's star ABvD has no nonobtuse triangulation (v sees AB and BD obtusely), nor
+    # has v's (by symmetry about the centre); their union is the square: two halves
+    square = [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]
+    pts, tris, protected = two_points_in_a_quadrilateral(square, (0.8, 1.1), (1.2, 0.9))
+    assert plain_triangulation([tuple(pts[i]) for i in (0, 1, 5, 3)]) is None
+    assert plain_triangulation([tuple(pts[i]) for i in (1, 2, 3, 4)]) is None
+    alone = simplify(pts, tris, protected, passes=3)
+    points, triangles, kinds = simp.simplify(
+        pts, np.array(tris), np.array(["given"] * 6, dtype=object), protected, pairs=False
+    )
+    assert len(points) == 6 and len(triangles) == 6  # one by one, both stay
+    points, triangles, kinds = alone
+    assert np.array_equal(points, pts[:4])
+    assert len(triangles) == 2 and list(kinds) == [simp.SIMPLIFIED] * 2
+    cert = nonobtuse.verify(nonobtuse.Region(square), points, triangles)
+    assert cert.valid and cert.ok(0.0), cert.summary()
+
+
+def test_a_pair_stays_when_its_union_has_no_nonobtuse_triangulation():
+    # a trapezoid with obtuse angles at A and B: either diagonal leaves one whole
+    trapezoid = [(1.0, 0.0), (3.0, 0.0), (4.0, 1.5), (0.0, 1.5)]
+    pts, tris, protected = two_points_in_a_quadrilateral(trapezoid, (1.6, 0.8), (2.4, 0.7))
+    assert plain_triangulation(trapezoid) is None
+    points, triangles, kinds = simplify(pts, tris, protected)
+    assert np.array_equal(points, pts) and np.array_equal(triangles, tris)
+    assert list(kinds) == ["given"] * 6
+
+
+@pytest.mark.parametrize("few", [0, simp._FEW])  # polygons in batches, or one by one
+@pytest.mark.parametrize("seed", range(6))
+def test_pair_sweep_matches_the_plain_pair_sweep(seed, few, monkeypatch):
+    monkeypatch.setattr(simp, "_FEW", few)
+    rng = np.random.default_rng(seed)
+    pts, tris = grid_mesh(rng, int(rng.integers(4, 9)), int(rng.integers(4, 9)), 0.5)
+    pts, tris = renumbered(rng, pts, tris, rng.choice([1.0, 1e-4]), rng.choice([0.0, 1e6]))
+    protected = rng.uniform(size=len(pts)) < 0.1
+    kinds = np.array([f"k{t % 3}" for t in range(len(tris))], dtype=object)
+    gone = 0
+    for dirty in (np.ones(len(pts), bool), rng.uniform(size=len(pts)) < 0.3):
+        got = simp._pair_sweep(pts, tris, kinds, protected, dirty)
+        want = plain_pair_sweep(pts, tris, kinds, protected, dirty)
+        gone += len(pts) - len(want[0])
+        assert got[0].tobytes() == want[0].tobytes()
+        assert got[1].dtype == np.int64 and np.array_equal(got[1], want[1])
+        assert list(got[2]) == want[2]
+        assert np.array_equal(got[3], want[3]) and np.array_equal(got[4], want[4])
+    assert gone > 0  # some pairs go
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_boundary_sweep_in_batches_matches_one_by_one(seed, monkeypatch):
+    rng = np.random.default_rng(seed)
+    pts, tris = grid_mesh(rng, 8, 8)
+    pts, tris = renumbered(rng, pts, tris, rng.choice([1.0, 1e-4]), rng.choice([0.0, 1e6]))
+    protected = rng.uniform(size=len(pts)) < 0.1
+    kinds = np.array(["given"] * len(tris), dtype=object)
+    monkeypatch.setattr(simp, "_FEW", 0)
+    batched = simp._boundary_sweep(pts, tris, kinds, protected)
+    everything = simp._boundary_sweep(pts, tris, kinds, protected, np.ones(len(pts), bool))
+    monkeypatch.setattr(simp, "_FEW", 10**9)
+    one_by_one = simp._boundary_sweep(pts, tris, kinds, protected)
+    assert len(one_by_one[0]) < len(pts)  # some points go
+    for got in (batched, everything):
+        assert got[0].tobytes() == one_by_one[0].tobytes()
+        assert np.array_equal(got[1], one_by_one[1]) and list(got[2]) == list(one_by_one[2])
+        assert np.array_equal(got[4], one_by_one[4])
+
+
+@pytest.mark.parametrize("shape", ["comb", "star", "five_holes", "point_holes", "offset_1e6"])
+def test_pairs_keep_meshes_nonobtuse_and_remove_more(shape):
+    region = {
+        "comb": shapes.comb,
+        "star": lambda: shapes.star(3, 24),
+        "five_holes": shapes.five_holes,
+        "point_holes": shapes.point_holes,
+        "offset_1e6": shapes.offset_1e6,
+    }[shape]()
+    mesh = nonobtuse.triangulate(region, simplify=False)
+    protected = np.zeros(mesh.n_points, bool)
+    protected[: region.n_vertices + len(region.points)] = True
+    given = (mesh.points, mesh.triangles, mesh.kinds, protected)
+    alone = simp.simplify(*given, pairs=False)
+    points, triangles, kinds = simp.simplify(*given)
+    again = simp.simplify(*given)
+    assert points.tobytes() == again[0].tobytes() and np.array_equal(triangles, again[1])
+    assert len(triangles) < len(alone[1]) and len(kinds) == len(triangles)
+    # the input vertices and point holes stay, first and in order
+    assert np.array_equal(points[: protected.sum()], mesh.points[protected])
+    cert = nonobtuse.verify(region, points, triangles)
+    # far from the origin rounding alone causes more (as in test_triangulate.angle_bound)
+    p = points[triangles]
+    shortest = min(np.hypot(*(p[:, i] - p[:, (i + 1) % 3]).T).min() for i in range(3))
+    tol = max(1e-10, 64 * np.spacing(np.abs(points).max()) / shortest)
+    assert cert.valid and cert.ok(tol), cert.summary()

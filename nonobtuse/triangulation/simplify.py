@@ -22,6 +22,19 @@ path, not a cycle), are skipped by the sweep (see :func:`_solve_current`)
 and removed by a pass of their own, :func:`_boundary_sweep`, each with one
 triangle; then one more sweep inside.
 
+Pairs.  Many points that cannot go alone can go together with a neighbour
+(most often a disk centre with the centre of a four-sided region next to
+it): the union of the stars of two adjacent points u and v inside is a
+polygon too, and when it has a nonobtuse triangulation by the same programme
+both go, and four triangles with them (:func:`_pair_sweep`).  The pairs are
+tried after the single points, in rounds until none goes, each followed by
+the boundary and a sweep again (:data:`PAIR_PASSES` times at most).  A round
+solves all its pairs at once as the sweep does its stars; only the pairs
+whose joint star has changed are tried again, and the later passes of every
+kind visit only the points whose stars have changed since they were last
+looked at (the others would fail as they did).  Cost: about a third more
+than the single points alone on large meshes.
+
 How it runs fast, with the very same result.  A sweep visits the points in
 order, and a removal changes only its neighbours' stars.  So the stars of the
 mesh as a sweep finds it are solved all at once with numpy (links chained,
@@ -49,6 +62,10 @@ import numpy as np
 from .common import HALF_PI, max_angle, rounding_slack
 
 MAX_STAR = 12
+#: joint stars of pairs with more corners than this are left alone
+MAX_PAIR = 12
+#: rounds of pairs, each followed by single points, at most (a third gains little)
+PAIR_PASSES = 2
 SIMPLIFIED = "simplified"
 
 #: entries of the per-star tables (d**3 a star) that one chunk of stars may hold
@@ -338,8 +355,14 @@ def _unfold(apex, d):
     triangles of (i, k), then of (k, j), then (i, k, j), k = ``apex[i, j]``.
     Walked for all stars at once with a stack each: every tree has d - 2
     inner diagonals (visited twice) and d - 1 sides (once), 3 d - 5 steps.
+    A few stars are walked one by one (numpy's fixed costs).
     """
     n_stars = len(apex)
+    if n_stars < _FEW:
+        out = np.empty((n_stars, d - 2, 3), dtype=np.intp)
+        for s, table in enumerate(apex.tolist()):
+            out[s] = _walk(table, 0, d - 1)
+        return out
     rows = np.arange(n_stars)
     lo = np.zeros((n_stars, 2 * d), dtype=np.intp)
     hi = np.zeros((n_stars, 2 * d), dtype=np.intp)
@@ -363,6 +386,14 @@ def _unfold(apex, d):
         lo[r, t + 3], hi[r, t + 3], seen[r, t + 3] = i[r], k[r], False
         top[r] += 3
     return out
+
+
+def _walk(apex, i, j):
+    """The triangles of the diagonal (i, j) by the table ``apex`` (lists), as :func:`_unfold`."""
+    if j == i + 1:
+        return []
+    k = apex[i][j]
+    return _walk(apex, i, k) + _walk(apex, k, j) + [(i, k, j)]
 
 
 def _two_tips(corners):
@@ -461,11 +492,28 @@ def _shapely(x, y, tri):
     return ok
 
 
-def simplify(points, triangles, kinds, protected, *, passes=2):
+def _in_degenerate(tri_array, n):
+    """Which of the n points are a corner of a triangle with a repeated corner."""
+    degenerate = (
+        (tri_array[:, 0] == tri_array[:, 1])
+        | (tri_array[:, 1] == tri_array[:, 2])
+        | (tri_array[:, 2] == tri_array[:, 0])
+    )
+    flagged = np.zeros(n, bool)
+    flagged[tri_array[degenerate].ravel()] = True
+    return flagged
+
+
+def simplify(points, triangles, kinds, protected, *, passes=2, pairs=True):
     """Remove Steiner points whose stars retriangulate without them.
 
     Repeats the sweep over the points (a removal changes its neighbours' stars)
-    up to ``passes`` times, or until a sweep removes nothing.
+    up to ``passes`` times, or until a sweep removes nothing; then the points
+    on P's boundary (:func:`_boundary_sweep`) and one more sweep.  With
+    ``pairs``, then rounds of pairs of adjacent points inside
+    (:func:`_pair_sweep`) until none goes, followed by the boundary and a
+    sweep again, up to :data:`PAIR_PASSES` times or until the pairs find
+    nothing.  ``pairs=False`` gives the meshes of the single points alone.
 
     Parameters
     ----------
@@ -478,25 +526,44 @@ def simplify(points, triangles, kinds, protected, *, passes=2):
         The simplified mesh; kept points keep their order (so input vertices
         stay first), new triangles are labelled :data:`SIMPLIFIED`.
     """
-    protected = np.asarray(protected, bool)
+    mesh = [points, triangles, kinds, np.asarray(protected, bool)]
+    # per kind of pass, the points whose stars have changed since its last
+    # pass began: the others it would find as it left them
+    fresh = {name: np.ones(len(points), bool) for name in ("sweep", "boundary", "pairs")}
+
+    def run(name, sweep, restrict=True):
+        # one pass of ``sweep``; the number of triangles it removed
+        pts, tris, labels, kept_fixed = mesh
+        only = fresh[name] if restrict else None
+        pts, new, labels, keep, touched = sweep(pts, tris, labels, kept_fixed, only)
+        mesh[:] = pts, new, labels, kept_fixed[keep]
+        for key, mask in fresh.items():
+            fresh[key] = mask[keep] | touched
+        fresh[name] = touched
+        return len(tris) - len(new)
+
     for _ in range(passes):
-        before = len(triangles)
-        points, triangles, kinds, keep = _sweep(points, triangles, kinds, protected)
-        protected = protected[keep]
-        if len(triangles) == before:
+        if not run("sweep", _sweep, restrict=False):
             break
     # then the points on P's boundary, and once more inside (their
     # neighbours' stars have changed)
-    before = len(triangles)
-    points, triangles, kinds, keep = _boundary_sweep(points, triangles, kinds, protected)
-    protected = protected[keep]
-    if len(triangles) < before:
-        points, triangles, kinds, keep = _sweep(points, triangles, kinds, protected)
-    return points, triangles, kinds
+    if run("boundary", _boundary_sweep, restrict=False):
+        run("sweep", _sweep, restrict=False)
+    for _ in range(PAIR_PASSES if pairs else 0):
+        # pairs until none goes (each round tries the pairs with a changed
+        # star), then the points their new triangles free, one by one
+        gone = 0
+        while removed := run("pairs", _pair_sweep):
+            gone += removed
+        if not gone:
+            break
+        run("boundary", _boundary_sweep)
+        run("sweep", _sweep)
+    return tuple(mesh[:3])
 
 
-def _sweep(points, triangles, kinds, protected):
-    """One pass of :func:`simplify`; also returns the mask of kept points.
+def _sweep(points, triangles, kinds, protected, only=None):
+    """One pass of :func:`simplify`; also returns the masks of kept and touched points.
 
     Visits the points in order; the star of a point is solved from the answers
     of :func:`_initial_answers` while no removal has touched it, else from its
@@ -504,7 +571,9 @@ def _sweep(points, triangles, kinds, protected):
     since the set's order picks the star's first corner).  Only the points a
     removal touched are visited besides those whose star can go.  Triangles
     and points are kept in flat lists of numbers (few objects for the
-    garbage collector to walk).
+    garbage collector to walk).  With ``only`` (a mask of points), the others
+    are visited only when a removal touches them (for stars that an earlier
+    sweep has kept as they are).
     """
     xy = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     n = len(xy)
@@ -521,7 +590,8 @@ def _sweep(points, triangles, kinds, protected):
     around0 = (by_point // 3).tolist()
     bounds = first.tolist()
     px, py = xy[:, 0].tolist(), xy[:, 1].tolist()
-    answers, scalar = _initial_answers(xy, tri_array, protected, by_point, first)
+    skipped = protected if only is None else protected | ~only
+    answers, scalar = _initial_answers(xy, tri_array, skipped, by_point, first)
     kept_fixed = protected.tolist()
     # the current stars of the points still to visit that a removal touched: the
     # sets of the plain sweep, built and changed as it does (their order decides)
@@ -563,21 +633,37 @@ def _sweep(points, triangles, kinds, protected):
         for c, u in enumerate(new):
             if u > v and not kept_fixed[u]:
                 changed[u].add(k + c // 3)
-    keep = np.flatnonzero(np.array(alive, dtype=bool))
     if len(alive) > m:
         tri_array = np.concatenate(
             [tri_array, np.array(corner[3 * m :], dtype=np.int64).reshape(-1, 3)]
         )
-    kept = tri_array[keep]
-    used = np.zeros(n, bool)
+    return _compacted(xy, tri_array, labels, alive, protected, m)
+
+
+def _compacted(points, triangles, labels, alive, protected, m):
+    """The mesh of the ``alive`` triangles, without the points that no triangle uses.
+
+    ``triangles`` (M', 3) the mesh's m triangles followed by the new ones,
+    ``labels`` their kinds, ``alive`` (M',) which stay.  Returns (points,
+    triangles, kinds, kept-points mask, touched): the kept points keep their
+    order, the triangles too (so the new ones come last), and ``touched``
+    marks the kept points whose star has changed (the corners of new
+    triangles).
+    """
+    keep = np.flatnonzero(np.asarray(alive, dtype=bool))
+    kept = triangles[keep]
+    used = np.zeros(len(points), bool)
     used[kept.ravel()] = True
     used |= protected
+    touched = np.zeros(len(points), bool)
+    touched[kept[keep >= m].ravel()] = True
     new_index = np.cumsum(used) - 1
     return (
-        np.asarray(points, dtype=np.float64)[used],
+        points[used],
         new_index[kept].astype(np.int64),
         np.array([labels[k] for k in keep.tolist()], dtype=object),
         used,
+        touched[used],
     )
 
 
@@ -619,8 +705,8 @@ def _solve_current(v, star, corner, px, py):
     return tuple(order[c] for t in found for c in t)
 
 
-def _initial_answers(xy, tri_array, protected, by_point, first):
-    """The plain sweep's answer for every star of the mesh as given.
+def _initial_answers(xy, tri_array, skipped, by_point, first):
+    """The plain sweep's answer for every star of the mesh as given, but the ``skipped`` points'.
 
     Returns ``answers`` (point -> the corners of its new triangles, three by
     three, for the points whose star can go) and ``scalar``, the points left
@@ -632,16 +718,10 @@ def _initial_answers(xy, tri_array, protected, by_point, first):
     """
     n = len(xy)
     counts = np.diff(first)
-    degenerate = (
-        (tri_array[:, 0] == tri_array[:, 1])
-        | (tri_array[:, 1] == tri_array[:, 2])
-        | (tri_array[:, 2] == tri_array[:, 0])
-    )
-    flagged = np.zeros(n, bool)
-    flagged[tri_array[degenerate].ravel()] = True
+    flagged = _in_degenerate(tri_array, n)
     # (a repeated corner counts twice in counts, once in the plain sweep's set)
-    scalar = set(np.flatnonzero(flagged & ~protected).tolist())
-    candidate = ~protected & ~flagged & (counts >= 3) & (counts <= MAX_STAR)
+    scalar = set(np.flatnonzero(flagged & ~skipped).tolist())
+    candidate = ~skipped & ~flagged & (counts >= 3) & (counts <= MAX_STAR)
     tri_of = by_point // 3
     corner_of = by_point % 3
     answers: dict[int, tuple[int, ...]] = {}
@@ -651,25 +731,8 @@ def _initial_answers(xy, tri_array, protected, by_point, first):
             scalar.update(vs.tolist())
             continue
         slots = first[vs][:, None] + np.arange(d)[None, :]
-        tk, pos = tri_of[slots], corner_of[slots]
-        x = tri_array[tk, (pos + 1) % 3]
-        y = tri_array[tk, (pos + 2) % 3]
-        srt = np.sort(x, axis=1)
-        good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)  # as many link edges as triangles
-        # next_slot[s, a]: the slot whose x is y[s, a]; every x must be some y (no head)
-        meets = y[:, :, None] == x[:, None, :]
-        good &= meets.any(axis=1).all(axis=1)
-        next_slot = meets.argmax(axis=2)
-        vs, tk, x, y, next_slot = vs[good], tk[good], x[good], y[good], next_slot[good]
-        # walk the link from slot 0: one cycle through all d corners (back at the
-        # start after d steps, none twice), whichever corner it starts at
-        rows = np.arange(len(vs))
-        slot = np.zeros((len(vs), d), dtype=np.intp)
-        for step in range(1, d):
-            slot[:, step] = next_slot[rows, slot[:, step - 1]]
-        order = np.take_along_axis(x, slot, axis=1)
-        srt = np.sort(order, axis=1)
-        good = (y[rows, slot[:, -1]] == order[:, 0]) & (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+        tk = tri_of[slots]
+        good, slot, order = _link_cycles(tri_array, tk, corner_of[slots])
         # most stars lack two ears to cut, whichever corner they start at
         if d > 3:
             good[good] = _two_tips(xy[order[good]])
@@ -690,7 +753,191 @@ def _initial_answers(xy, tri_array, protected, by_point, first):
     return answers, scalar
 
 
-def _boundary_sweep(points, triangles, kinds, protected):
+def _link_cycles(tri_array, tk, pos):
+    """The links of stars of d triangles each, chained into cycles, with numpy.
+
+    ``tk`` (S, d) the triangles of each star (ascending), ``pos`` (S, d) the
+    star's centre's place in each.  Returns ``good`` (S,), whether the link is
+    one cycle through d distinct corners (the centre lies inside P and its star
+    is a disk), ``slot`` (S, d), the link edges in cycle order from slot 0, and
+    ``order`` (S, d), their tails: the link counter-clockwise around the
+    centre.  Rows that are not ``good`` hold garbage.
+    """
+    d = tk.shape[1]
+    # the link edge x -> y of triangle (centre, x, y)
+    x = tri_array[tk, (pos + 1) % 3]
+    y = tri_array[tk, (pos + 2) % 3]
+    srt = np.sort(x, axis=1)
+    good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)  # as many link edges as triangles
+    # next_slot[s, a]: the slot whose x is y[s, a]; every x must be some y (no head)
+    meets = y[:, :, None] == x[:, None, :]
+    good &= meets.any(axis=1).all(axis=1)
+    next_slot = meets.argmax(axis=2)
+    # walk the link from slot 0: one cycle through all d corners (back at the
+    # start after d steps, none twice), whichever corner it starts at
+    rows = np.arange(len(tk))
+    slot = np.zeros((len(tk), d), dtype=np.intp)
+    for step in range(1, d):
+        slot[:, step] = next_slot[rows, slot[:, step - 1]]
+    order = np.take_along_axis(x, slot, axis=1)
+    srt = np.sort(order, axis=1)
+    good &= (y[rows, slot[:, -1]] == order[:, 0]) & (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+    return good, slot, order
+
+
+def _pair_sweep(points, triangles, kinds, protected, dirty=None):
+    """Remove pairs of adjacent Steiner points inside P whose joint star can do without them.
+
+    The joint star of the edge uv is the union of the stars of u and v: a
+    polygon of deg(u) + deg(v) - 4 corners (the two links joined at the apexes
+    p and q of the triangles on uv) holding u and v, with deg(u) + deg(v) - 2
+    triangles.  When the polygon has a nonobtuse triangulation by diagonals
+    (the programme of the single stars, :func:`_solve_stars`, on the same
+    test), u and v go and so do four triangles; the polygon's boundary stays,
+    so the mesh stays conforming.  Only pairs with an end in ``dirty`` are
+    tried (the others have been tried on the same polygon already), and only
+    polygons of at most :data:`MAX_PAIR` corners and no corner twice (a third
+    common neighbour of u and v).
+
+    All pairs are solved at once, polygons of one size together; then the
+    pairs that can go are taken in the order of (u, v), each unless an earlier
+    one has replaced a triangle of its joint star.  Returns (points,
+    triangles, kinds, kept-points mask, dirty mask of the kept points: the
+    corners of the replaced polygons, whose stars have changed).
+    """
+    xy = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    n = len(xy)
+    tri_array = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
+    candidate = ~np.asarray(protected, bool)
+    rows = np.arange(len(tri_array))
+    if dirty is None:
+        dirty = np.ones(n, bool)
+    elif not dirty.all():
+        # a pair is tried when an end is dirty: only the stars of the dirty
+        # points and of their neighbours are needed, the triangles around those
+        near = np.zeros(n, bool)
+        near[tri_array[dirty[tri_array].any(axis=1)].ravel()] = True
+        candidate &= near
+        rows = np.flatnonzero(candidate[tri_array].any(axis=1))
+    sub = tri_array[rows]
+    flat = sub.ravel()
+    by_point = np.argsort(flat, kind="stable")
+    first = np.zeros(n + 1, dtype=np.intp)
+    np.cumsum(np.bincount(flat, minlength=n), out=first[1:])
+    # the pairs that can go, with the corners of their new triangles
+    found_pairs: list[tuple[int, int]] = []
+    new_corners: list[tuple[int, ...]] = []
+    for u, v, corners in _pair_polygons(sub, by_point, first, candidate, dirty):
+        found, new = _solve_polygons(xy, corners)
+        found_pairs.extend(zip(u[found].tolist(), v[found].tolist(), strict=True))
+        new_corners.extend(new)
+    order = sorted(range(len(found_pairs)), key=found_pairs.__getitem__)
+    tri_of = rows[by_point // 3].tolist()
+    bounds = first.tolist()
+    alive = np.ones(len(tri_array), dtype=bool)
+    added: list[int] = []
+    for f in order:
+        a, b = found_pairs[f]
+        star = tri_of[bounds[a] : bounds[a + 1]] + tri_of[bounds[b] : bounds[b + 1]]
+        if not alive[star].all():
+            continue  # an earlier pair has changed the joint star
+        alive[star] = False
+        added.extend(new_corners[f])
+    m = len(tri_array)
+    count = len(added) // 3
+    tri_array = np.concatenate([tri_array, np.array(added, dtype=np.int64).reshape(-1, 3)])
+    labels = list(kinds) + [SIMPLIFIED] * count
+    alive = np.concatenate([alive, np.ones(count, dtype=bool)])
+    return _compacted(xy, tri_array, labels, alive, protected, m)
+
+
+def _pair_polygons(tri_array, by_point, first, candidate, dirty):
+    """The joint stars' polygons of the pairs :func:`_pair_sweep` tries.
+
+    Pairs of ``candidate`` points, whose triangles are all in ``tri_array``
+    (``by_point`` and ``first`` index them by corner), one of them ``dirty``.
+
+    A list, per polygon size d ascending, of the pairs' ends ``u``, ``v``
+    (P,) and their polygons' corners (P, d).  The polygon of uv, u < v, is
+    u's link from q (after v) round to p (before v), then v's link from after
+    p to before q: counter-clockwise, as the links are.
+    """
+    n = len(first) - 1
+    counts = np.diff(first)
+    flagged = _in_degenerate(tri_array, n)
+    candidate = candidate & ~flagged & (counts >= 3) & (counts <= MAX_STAR)
+    # the links of the candidates, counter-clockwise, padded with -1; deg 0 when not a cycle
+    deg = np.zeros(n, dtype=np.intp)
+    link = np.full((n, MAX_STAR), -1, dtype=np.intp)
+    tri_of, corner_of = by_point // 3, by_point % 3
+    for d in range(3, MAX_STAR + 1):
+        vs = np.flatnonzero(candidate & (counts == d))
+        if len(vs):
+            slots = first[vs][:, None] + np.arange(d)[None, :]
+            good, _, order = _link_cycles(tri_array, tri_of[slots], corner_of[slots])
+            link[vs[good], :d] = order[good]
+            deg[vs[good]] = d
+    # the pairs: edges uv, u < v, of two candidates, at least one dirty
+    u, t = np.nonzero(link >= 0)
+    v = link[u, t]
+    use = (v > u) & (deg[v] > 0) & (dirty[u] | dirty[v])
+    u, t, v = u[use], t[use], v[use]
+    du, dv = deg[u], deg[v]
+    size = du + dv - 4
+    use = (size >= 3) & (size <= MAX_PAIR)
+    u, t, v, du, dv, size = u[use], t[use], v[use], du[use], dv[use], size[use]
+    i = (link[v] == u[:, None]).argmax(axis=1)  # u's place in v's link
+    # the two links meet at p and q, the apexes of the triangles on uv (so in
+    # any mesh of counter-clockwise triangles whose edges have two sides)
+    q, p = link[u, (t + 1) % du], link[u, (t - 1) % du]
+    use = (link[v, (i + 1) % dv] == p) & (link[v, (i - 1) % dv] == q)
+    u, t, v, i, du, dv, size = u[use], t[use], v[use], i[use], du[use], dv[use], size[use]
+    groups = []
+    for d in range(3, MAX_PAIR + 1):
+        sel = np.flatnonzero(size == d)
+        if not len(sel):
+            continue
+        s = np.arange(d)[None, :]
+        a, b, ta, ib = u[sel, None], v[sel, None], t[sel, None], i[sel, None]
+        da, db = du[sel, None], dv[sel, None]
+        corners = np.where(
+            s < da - 1, link[a, (ta + 1 + s) % da], link[b, (ib + 2 + s - (da - 1)) % db]
+        )
+        # a corner twice: u and v have a third common neighbour, the union is no disk
+        srt = np.sort(corners, axis=1)
+        simple = (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+        groups.append((u[sel][simple], v[sel][simple], corners[simple]))
+    return groups
+
+
+def _solve_polygons(xy, corners):
+    """Which polygons (P, d) of point indices have a nonobtuse triangulation, and its triangles.
+
+    Returns the indices of those that do and, for each, the point indices of
+    its triangles three by three: :func:`_solve_stars` for many polygons,
+    :func:`_triangulate_polygon` one by one for fewer than :data:`_FEW` (the
+    same answers).
+    """
+    d = corners.shape[1]
+    if d > 3:
+        live = np.flatnonzero(_two_tips(xy[corners]))
+    else:
+        live = np.arange(len(corners))
+    if len(live) < _FEW:
+        found, new = [], []
+        for p, row in zip(live.tolist(), corners[live].tolist(), strict=True):
+            tris = _triangulate_polygon(xy[row, 0].tolist(), xy[row, 1].tolist())
+            if tris is not None:
+                found.append(p)
+                new.append(tuple(row[c] for t in tris for c in t))
+        return np.array(found, dtype=np.intp), new
+    found, triangles = _solve_stars(xy[corners[live]])
+    rows = corners[live[found]]
+    new = np.take_along_axis(rows, triangles.reshape(len(found), 3 * (d - 2)), axis=1)
+    return live[found], [tuple(r) for r in new.tolist()]
+
+
+def _boundary_sweep(points, triangles, kinds, protected, only=None):
     """Remove Steiner points on P's boundary whose fan retriangulates without them.
 
     Such a point v lies inside an input edge (input vertices are protected),
@@ -699,66 +946,180 @@ def _boundary_sweep(points, triangles, kinds, protected):
     by the boundary segment from b to a, is triangulated by
     :func:`_triangulate_star`; the mesh loses v and one triangle, and the
     boundary keeps tiling the input edge.  Returns (points, triangles, kinds,
-    kept-points mask).
+    kept-points mask, touched mask of the kept points).
+
+    With ``only`` (a mask of points), the others are skipped unless a removal
+    touches them: when the others' fans are those an earlier sweep failed on,
+    the result is the same as without.
     """
     pts = np.asarray(points, dtype=np.float64)
-    tris = [tuple(int(v) for v in t) for t in triangles]
+    tri_array = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
+    m = len(tri_array)
+    tris = tri_array.tolist()
     labels = list(kinds)
     alive = [True] * len(tris)
+    # Only points on a boundary edge (one no other triangle has reversed) can
+    # have a fan, and a removal makes no new one: the others are skipped.
+    fans = _on_boundary(tri_array, len(pts)) & ~np.asarray(protected, bool)
     around: list[list[int]] = [[] for _ in range(len(pts))]
-    for k, t in enumerate(tris):
-        for v in t:
+    for k in np.flatnonzero(fans[tri_array].any(axis=1)).tolist():
+        for v in tris[k]:
             around[v].append(k)
-    for v in range(len(pts)):
-        if protected[v]:
-            continue
-        star = [k for k in around[v] if alive[k]]
-        if not star or len(star) >= MAX_STAR:
-            continue
-        link: dict[int, int] = {}
-        for k in star:
-            a, b, c = tris[k]
-            x, y = (b, c) if a == v else (c, a) if b == v else (a, b)
-            link[x] = y
-        if len(link) != len(star):
-            continue
-        heads = set(link) - set(link.values())
-        if len(heads) != 1:
-            continue  # inside the region (a cycle), or not a manifold star
-        order = [heads.pop()]
-        while order[-1] in link and len(order) <= len(link):
-            order.append(link[order[-1]])
-        if len(order) != len(link) + 1 or len(set(order)) != len(order):
-            continue
-        a, b = pts[order[0]], pts[order[-1]]
-        ab = b - a
-        span = float(ab @ ab)
-        # a sanity check only: v lies on the input edge between a and b by
-        # construction (a point off it would be a corner, an input vertex)
-        w = pts[v] - a
-        if abs(float(ab[0] * w[1] - ab[1] * w[0])) > 1e-12 * span or not 0 < float(ab @ w) < span:
-            continue
-        found = _triangulate_star([(float(pts[u][0]), float(pts[u][1])) for u in order])
-        if found is None:
-            continue
+    pending = np.flatnonzero(fans if only is None else fans & only).tolist()  # a heap
+    answers = _fan_answers(pts, tri_array, pending)
+    queued = np.zeros(len(pts), bool)
+    queued[pending] = True
+    can_fan, queued_list = fans.tolist(), queued.tolist()
+    changed = [False] * len(pts)  # whose fan a removal has changed
+    px, py = pts[:, 0].tolist(), pts[:, 1].tolist()
+    while pending:
+        v = heapq.heappop(pending)
+        if not changed[v] and v in answers:
+            new = answers[v]
+            if new is None:
+                continue
+            star = around[v]
+        else:
+            star = [k for k in around[v] if alive[k]]
+            new = _solve_fan(v, star, tris, px, py)
+            if new is None:
+                continue
         for k in star:
             alive[k] = False
-        for i, k, j in found:
-            t = (order[i], order[k], order[j])
+        for c in range(0, len(new), 3):
+            t = new[c : c + 3]
             tris.append(t)
             labels.append(SIMPLIFIED)
             alive.append(True)
             for u in t:
                 around[u].append(len(tris) - 1)
-    keep = [k for k, a in enumerate(alive) if a]
-    kept = np.array([tris[k] for k in keep], dtype=np.int64).reshape(-1, 3)
-    used = np.zeros(len(pts), bool)
-    used[kept.ravel()] = True
-    used |= np.asarray(protected, bool)
-    new_index = np.cumsum(used) - 1
-    return (
-        pts[used],
-        new_index[kept].astype(np.int64),
-        np.array([labels[k] for k in keep], dtype=object),
-        used,
+                changed[u] = True
+                if u > v and can_fan[u] and not queued_list[u]:
+                    queued_list[u] = True
+                    heapq.heappush(pending, u)
+    tri_array = np.concatenate([tri_array, np.array(tris[m:], dtype=np.int64).reshape(-1, 3)])
+    return _compacted(pts, tri_array, labels, alive, np.asarray(protected, bool), m)
+
+
+def _solve_fan(v, star, tris, px, py):
+    """The new triangles for the fan ``star`` of ``v`` on P's boundary, or None.
+
+    The link must be one path (a single head, d + 1 distinct corners for d
+    triangles) whose ends a and b hold v between them on a line; then
+    :func:`_triangulate_polygon` of the path.  The corners of the new
+    triangles, three by three.
+    """
+    if not star or len(star) >= MAX_STAR:
+        return None
+    link: dict[int, int] = {}
+    for k in star:
+        a, b, c = tris[k]
+        x, y = (b, c) if a == v else (c, a) if b == v else (a, b)
+        link[x] = y
+    if len(link) != len(star):
+        return None
+    heads = set(link) - set(link.values())
+    if len(heads) != 1:
+        return None  # inside the region (a cycle), or not a manifold star
+    order = [heads.pop()]
+    while order[-1] in link and len(order) <= len(link):
+        order.append(link[order[-1]])
+    if len(order) != len(link) + 1 or len(set(order)) != len(order):
+        return None
+    a, b = order[0], order[-1]
+    abx, aby = px[b] - px[a], py[b] - py[a]
+    span = abx * abx + aby * aby
+    # a sanity check only: v lies on the input edge between a and b by
+    # construction (a point off it would be a corner, an input vertex)
+    wx, wy = px[v] - px[a], py[v] - py[a]
+    if abs(abx * wy - aby * wx) > 1e-12 * span or not 0 < abx * wx + aby * wy < span:
+        return None
+    found = _triangulate_polygon([px[u] for u in order], [py[u] for u in order])
+    if found is None:
+        return None
+    return tuple(order[c] for t in found for c in t)
+
+
+def _fan_answers(xy, tri_array, visit):
+    """:func:`_solve_fan` for the fans of the points ``visit`` in the mesh as given.
+
+    Point -> the corners of its new triangles or None, for fans of two
+    triangles or more, of the sizes with :data:`_FEW` fans or more (the
+    others are left out, for :func:`_solve_fan`).  The links are chained into
+    paths with numpy, fans of one size together, and the polygons solved with
+    :func:`_solve_stars`: the same tests on the same doubles as one by one.
+    """
+    n = len(xy)
+    todo = np.zeros(n, bool)
+    todo[visit] = True
+    degenerate = (
+        (tri_array[:, 0] == tri_array[:, 1])
+        | (tri_array[:, 1] == tri_array[:, 2])
+        | (tri_array[:, 2] == tri_array[:, 0])
     )
+    todo[tri_array[degenerate].ravel()] = False
+    rows = np.flatnonzero(todo[tri_array].any(axis=1))
+    sub = tri_array[rows]
+    flat = sub.ravel()
+    by_point = np.argsort(flat, kind="stable")
+    first = np.zeros(n + 1, dtype=np.intp)
+    np.cumsum(np.bincount(flat, minlength=n), out=first[1:])
+    counts = np.diff(first)
+    answers: dict[int, tuple[int, ...] | None] = {}
+    for d in range(2, MAX_STAR):
+        vs = np.flatnonzero(todo & (counts == d))
+        if len(vs) < _FEW:
+            continue
+        slots = first[vs][:, None] + np.arange(d)[None, :]
+        tk, pos = by_point[slots] // 3, by_point[slots] % 3
+        x = sub[tk, (pos + 1) % 3]
+        y = sub[tk, (pos + 2) % 3]
+        srt = np.sort(x, axis=1)
+        good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)  # as many link edges as triangles
+        meets = y[:, :, None] == x[:, None, :]  # meets[s, a, b]: edge a leads to edge b
+        heads = ~meets.any(axis=1)
+        good &= heads.sum(axis=1) == 1
+        # the path from the head: d edges, then an end that starts none
+        row = np.arange(len(vs))
+        slot = np.zeros((len(vs), d), dtype=np.intp)
+        slot[:, 0] = heads.argmax(axis=1)
+        next_slot = meets.argmax(axis=2)
+        for step in range(1, d):
+            good &= meets[row, slot[:, step - 1]].any(axis=1)
+            slot[:, step] = next_slot[row, slot[:, step - 1]]
+        order = np.concatenate(
+            [np.take_along_axis(x, slot, axis=1), y[row, slot[:, -1]][:, None]], axis=1
+        )
+        srt = np.sort(order, axis=1)
+        good &= (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+        # the sanity check of _solve_fan: v between a and b on a line
+        a, b = xy[order[:, 0]], xy[order[:, -1]]
+        abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+        wx, wy = xy[vs, 0] - a[:, 0], xy[vs, 1] - a[:, 1]
+        span = abx * abx + aby * aby
+        along = abx * wx + aby * wy
+        good &= ~(np.abs(abx * wy - aby * wx) > 1e-12 * span) & (0 < along) & (along < span)
+        vs, order = vs[good], order[good]
+        answers.update(dict.fromkeys(vs.tolist()))
+        found, triangles = _solve_stars(xy[order])
+        new = np.take_along_axis(order[found], triangles.reshape(len(found), 3 * (d - 1)), axis=1)
+        for v, corners in zip(vs[found].tolist(), new.tolist(), strict=True):
+            answers[v] = tuple(corners)
+    return answers
+
+
+def _on_boundary(tri_array, n):
+    """(n,) whether each point is an end of a boundary edge of the mesh.
+
+    A boundary edge is a directed edge of a triangle that no triangle has the
+    other way round.
+    """
+    tails = tri_array.ravel()
+    heads = tri_array[:, [1, 2, 0]].ravel()
+    edges = np.sort(tails * n + heads)
+    back = heads * n + tails
+    lone = edges[np.minimum(np.searchsorted(edges, back), len(edges) - 1)] != back
+    out = np.zeros(n, bool)
+    out[tails[lone]] = True
+    out[heads[lone]] = True
+    return out
