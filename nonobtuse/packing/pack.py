@@ -30,7 +30,7 @@ from .corners import (
     shrink_overlaps,
     tighten_edges,
 )
-from .holes import SidePool, bridge_chain, first_hit, leftmost_point
+from .holes import SideIndex, SidePool, bridge_chain, leftmost_point
 from .subdivide import (
     _within,
     find_split_disk,
@@ -449,10 +449,11 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
         arr = b.arrays(h)
         j, p, n = leftmost_point(h, arr)
         starts.append((p[0], j, p, n))
-    pool = SidePool(outer, b.disk_array, b.edge_normal)
+    cell, margin = _index_cell(b, outer, holes, points)
+    pool = SidePool(outer, b.disk_array, b.edge_normal, SideIndex(cell, margin))
 
     def join(ring, k, p, n):
-        j, r, t = first_hit(pool.arrays(), p, n, pool.active)
+        j, r, t = pool.first_hit(p, n)
         side = pool.sides[j]
         c = (p[0] + r * n[0], p[1] + r * n[1])
         if side.disk is None:
@@ -466,6 +467,11 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
     hole_arr = b.arrays(hole_sides) if hole_sides else None
     hole_of = np.concatenate([np.full(len(h), q) for q, h in enumerate(holes)] or [np.zeros(0)])
     hole_open = np.ones(len(holes), bool)
+    # the sides of the holes not joined yet, bucketed as the pool's are (once a
+    # point hole asks)
+    hole_index: SideIndex | None = None
+    hole_first = np.concatenate(([0], np.cumsum([len(h) for h in holes], dtype=np.int64)))
+    side_open = np.ones(len(hole_sides), bool)
     pending = np.ones(len(points), bool)
     tree = None
     if len(points) > 1:
@@ -476,11 +482,24 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
 
     def blocking_hole(x, r):
         """A hole not joined yet within reach of the disk (x, r), or None."""
+        nonlocal hole_index
         if hole_arr is None or not hole_open.any():
             return None
-        d = np.where(hole_open[hole_of], hole_arr.distances(x), np.inf)
+        if hole_index is None:
+            hole_index = SideIndex(cell, margin)
+            hole_index.add(hole_arr, np.flatnonzero(side_open))
+        rows, d = hole_index.near(hole_arr, x, r * (1 + 1e-6), side_open)
+        if not len(d):
+            return None
         j = int(np.argmin(d))
-        return int(hole_of[j]) if d[j] <= r * (1 + 1e-6) else None
+        return int(hole_of[rows[j]]) if d[j] <= r * (1 + 1e-6) else None
+
+    def close_hole(h):
+        hole_open[h] = False
+        rows = np.arange(hole_first[h], hole_first[h + 1])
+        side_open[rows] = False
+        if hole_index is not None:
+            hole_index.remove(rows.tolist())
 
     # point holes are tried nearest first (a heap keyed by an upper bound on
     # their distance to the joined polygon, lowered as disks join near them),
@@ -520,8 +539,7 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
         if reach is None:
             if blockers:
                 # the nearest one: it is most likely the last one in the way
-                u = min(blockers, key=lambda u: math.dist(points[u], x))
-                waiting.setdefault(u, set()).add(q)
+                waiting.setdefault(blockers[0], set()).add(q)
             else:
                 geometry_waiting.add(q)
             return False
@@ -543,9 +561,11 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
         return True
 
     def bridge_radius(q):
-        arr = pool.arrays()
-        d = np.where(pool.active, arr.distances(points[q]), np.inf)
-        return min(float(point_radii[q]), 0.5 * float(d.min()))
+        # half the distance to the joined polygon, if below the point hole's radius:
+        # only the sides within twice that radius matter
+        cap = float(point_radii[q])
+        _, d = pool.near(points[q], 2.0 * cap)
+        return min(cap, 0.5 * float(d.min())) if len(d) else cap
 
     by_x = sorted(range(len(points)), key=lambda q: (points[q][0], points[q][1]))
     first = 0
@@ -572,7 +592,7 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
             q < 0 or (starts[h][0], starts[h][2][1]) <= (points[q][0] - r, points[q][1])
         ):
             pending_holes.pop(0)
-            hole_open[h] = False
+            close_hole(h)
             _, k, p, n = starts[h]
             join(holes[h], k, p, n)
             requeue(hole_waiting.pop(h, ()))
@@ -607,25 +627,89 @@ def _touching_radius(pool, x, q, points, pending, tree):
     tangency), the touching point lies inside the side, and every point hole
     not joined yet keeps :data:`POINT_ROOM` of its distance to q free.  (The
     caller checks the holes not joined yet.)  Returns ((radius, side, point),
-    ()) or (None, the point holes not joined yet that are in the way).
+    ()) or (None, the nearest point hole not joined yet in the way, if any).
+    The sides come from the pool's index: those near x only.
     """
-    arr = pool.arrays()
-    d = np.where(pool.active, arr.distances(x), np.inf)
-    order = np.argsort(d)[:2]
-    j = int(order[0])
-    r = float(d[j])
+    rows, d, reach = pool.nearest(x)
+    if not len(d):
+        return None, ()
+    k = int(np.argmin(d))
+    j = int(rows[k])
+    r = float(d[k])
     if not (0 < r < np.inf):
         return None, ()
     if tree is not None:
-        near = [u for u in tree.query_ball_point(x, r / (1 - POINT_ROOM)) if pending[u] and u != q]
-        if near:
-            return None, sorted(near)
-    if len(order) > 1 and d[order[1]] <= r * (1 + 1e-6):
+        u = _nearest_blocker(tree, points, pending, x, q, r / (1 - POINT_ROOM))
+        if u is not None:
+            return None, (u,)
+    # a second side about as near: not a single tangency
+    tie = r * (1 + 1e-6)
+    if tie > reach:
+        rows, d = pool.near(x, tie)
+    if np.count_nonzero(d <= tie) > 1:
         return None, ()
+    arr = pool.arrays()
     t = tangency_point(arr, j, x, r)
     if not _within(arr, j, t):
         return None, ()
     return (r, j, t), ()
+
+
+def _nearest_blocker(tree, points, pending, x, q, reach):
+    """The point hole not joined yet, other than q, nearest to x within ``reach``, or None.
+
+    The one of least ``math.dist`` (lowest index on ties) among the pending
+    points of ``tree.query_ball_point(x, reach)``, found from the tree's k
+    nearest (k growing) instead of every point of the ball: the ball of a
+    point hole far from the joined polygon holds many.  A nearest one at the
+    rim of the ball (to rounding) is settled by the ball query itself.
+    """
+    n = tree.n
+    bound = reach * (1 + 1e-9)
+    k = 8
+    while True:
+        k = min(k, n)
+        dist, idx = tree.query(x, k=k, distance_upper_bound=bound)
+        pairs = zip(np.atleast_1d(dist).tolist(), np.atleast_1d(idx).tolist(), strict=True)
+        found = [(d, u) for d, u in pairs if u < n]
+        more = len(found) == k < n  # points within the bound may be left out
+        live = [d for d, u in found if u != q and pending[u]]
+        if live:
+            close = min(live) * (1 + 1e-10)
+            if not more or found[-1][0] > close:
+                cand = sorted(u for d, u in found if d <= close and u != q and pending[u])
+                u = min(cand, key=lambda u: math.dist(points[u], x))
+                if math.dist(points[u], x) < reach * (1 - 1e-9):
+                    return u
+                break
+        elif not more:
+            return None
+        if k == n:
+            break
+        k *= 4
+    near = [u for u in tree.query_ball_point(x, reach) if pending[u] and u != q]
+    return min(sorted(near), key=lambda u: math.dist(points[u], x)) if near else None
+
+
+#: bucket cells are this many times the mean spacing of the sides (the cost
+#: hardly depends on it between 1 and 3)
+CELL_FACTOR = 2.0
+
+
+def _index_cell(b: _Builder, outer, holes, points):
+    """Cell size and slack of the buckets that index the joined polygon's sides.
+
+    About as many cells as the polygon will have sides once every hole is
+    joined (each hole brings its sides and a bridge's four, each point hole
+    two to four), over the region's bounding box; the slack covers rounding
+    at the coordinates' scale.
+    """
+    lo, hi = b.verts.min(axis=0), b.verts.max(axis=0)
+    ext = hi - lo
+    n_sides = len(outer) + sum(len(h) + 4 for h in holes) + 4 * len(points)
+    cell = CELL_FACTOR * math.sqrt(float(ext[0] * ext[1]) / max(n_sides, 1))
+    scale = float(np.abs(b.verts).max() + ext.max())
+    return max(cell, 1e-12 * scale), 1e-9 * scale
 
 
 def _admissible(sides):
