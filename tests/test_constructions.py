@@ -236,3 +236,25 @@ def test_pole_is_the_radical_centre():
     t1, t2 = (2.0, 0.0), (0.0, 2.0)
     p = pole(o, rho, t1, t2)
     assert p == pytest.approx((2.0, 2.0))
+
+
+def test_apollonius_many_agrees_with_apollonius():
+    from nonobtuse.geometry.constructions import apollonius_many
+
+    rng = np.random.default_rng(3)
+    kinds = [CIRCLE, LINE, CIRCLE]
+    a = [(0.0, 1.0), (0.0, 0.0), (3.0, 0.5)]
+    b = [(1.0, 0.0), (0.0, 1.0), (0.5, 0.0)]
+    guesses = np.array([(1.5, 0.4, 0.4)] + [(1.7, 0.7, 0.7)] * 3) + rng.uniform(-0.1, 0.1, (4, 3))
+    # a last row with a parallel pair and no third side in reach: Newton cannot converge
+    rows_a = [a] * 4 + [[(0.0, 0.0), (0.0, 2.0), (0.0, 4.0)]]
+    rows_b = [b] * 4 + [[(0.0, 1.0), (0.0, -1.0), (0.0, 1.0)]]
+    circle = np.array([[k == CIRCLE for k in kinds]] * 4 + [[False] * 3])
+    sols, ok = apollonius_many(circle, rows_a, rows_b, np.vstack([guesses, [(5.0, 1.0, 1.0)]]))
+    assert ok.tolist() == [True] * 4 + [False]
+    for sol, g in zip(sols[:4], guesses, strict=True):
+        want = apollonius(kinds, a, b, g)
+        assert want is not None
+        assert sol == pytest.approx(want, rel=1e-14, abs=1e-14)
+        res = tangency_residuals(sol[:2], sol[2], kinds, a, b)
+        assert np.max(np.abs(res)) <= 4e-16 * 8

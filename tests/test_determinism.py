@@ -43,10 +43,10 @@ CASES = {
 
 #: (triangles, digest of the combinatorics) per case
 PINS: dict[str, tuple[int, str]] = {
-    "holes-10-s0": (1855, "a8dc2dfeb2c8d4ef"),
-    "simple-300-s0": (7146, "2f5adede1cc3cdab"),
-    "simple-300-s1": (6787, "4c533dfe666f364e"),
-    "star-300-s2": (6637, "89bc9beeea79377b"),
+    "holes-10-s0": (1857, "922d86cd3d4faa48"),
+    "simple-300-s0": (7082, "b35f34117f42cc6e"),
+    "simple-300-s1": (6882, "cffeaded72747475"),
+    "star-300-s2": (6662, "a7aaa11691cf286d"),
 }
 
 

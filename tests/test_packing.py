@@ -214,7 +214,7 @@ def test_triangle_shares_its_incircle():
     region = nonobtuse.Region([(0, 0), (5, 0), (1, 3)])
     p = check_packing(region)
     assert p.shared_edges == 1
-    (k, edges), = _shared_disks(p)
+    ((k, edges),) = _shared_disks(p)
     assert sorted(edges) == [0, 1, 2]
     assert nonobtuse.triangulate(region).verify().ok(1e-10)
 
@@ -257,3 +257,64 @@ def test_tightened_corner_disks_touch_to_rounding():
     ring = np.round(np.column_stack([r * np.cos(a), r * np.sin(a)]), 3)
     p = check_packing(nonobtuse.Region(ring))
     assert p.touching_edges > 50
+
+
+def _big_polygon(name):
+    """The joined arc polygon A of a named shape (before any split disk) and its arrays."""
+    from nonobtuse.frames.events import ListRecorder, RegionCreated, StageStarted
+
+    rec = ListRecorder()
+    p = nonobtuse.pack(SHAPES[name](), recorder=rec)
+    start = rec.events.index(StageStarted("subdivision"))
+    sides = [e for e in rec.events[:start] if isinstance(e, RegionCreated)][-1].sides
+    return p, list(sides), SideArrays(list(sides), p.disks, p.edge_normal)
+
+
+def test_split_polygon_many_with_one_disk_is_split_polygon():
+    from nonobtuse.packing.subdivide import find_split_disk, split_polygon, split_polygon_many
+
+    p, sides, arr = _big_polygon("spiral")
+    disk, touch = find_split_disk(arr)
+    k = len(p.disks)
+    one, _ = split_polygon(sides, arr, k, disk, touch)
+    many, kept = split_polygon_many(sides, arr, [(k, disk, touch)])
+    assert many == one
+    for piece, rows in zip(many, kept, strict=True):
+        assert [s for s, j in zip(piece, rows, strict=True) if j >= 0] == [
+            sides[j] for j in rows if j >= 0
+        ]
+
+
+@pytest.mark.parametrize("name", ["spiral", "comb", "grid_holes"])
+def test_many_disks_in_one_round(name):
+    """A big polygon gets several disjoint disks at once (subdivide._many_disks); the
+    pieces are the faces of its boundary and the disks, and each disk is a Lemma 1
+    split: tangent to three sides, not all consecutive, of the piece it lies in."""
+    from nonobtuse.packing.arcpolygon import arc_polygon_area
+    from nonobtuse.packing.subdivide import find_split_disks, piece_sizes, split_polygon_many
+
+    p, sides, arr = _big_polygon(name)
+    m = len(sides)
+    (found,) = find_split_disks(arr, [0, m], [False], [None], many=True)
+    assert len(found) > 1
+    k = len(p.disks)
+    placed = [(k + q, disk, touch) for q, (disk, touch) in enumerate(found)]
+    disks = np.vstack([p.disks, [d for _, d, _ in placed]])
+    for _, _, touch in placed:
+        assert len(touch) >= 3 and max(piece_sizes(touch.tolist(), m)) < m
+    # pairwise disjoint (every pair, not only neighbours in the list)
+    for q, (_, a, _) in enumerate(placed):
+        for _, b, _ in placed[q + 1 :]:
+            assert math.dist(a[:2], b[:2]) > a[2] + b[2]
+    pieces, _ = split_polygon_many(sides, arr, placed)
+    assert len(pieces) == 1 + sum(len(t) - 1 for _, _, t in placed)
+    assert sum(len(q) for q in pieces) == m + sum(2 * len(t) for _, _, t in placed)
+    for piece in pieces:
+        for s, t in zip(piece, piece[1:] + piece[:1], strict=True):
+            assert s.end == t.start
+        # no piece has two arcs of one disk: each disk lies in one piece of the others
+        own = [s.disk for s in piece if s.disk is not None and s.disk >= k]
+        assert len(own) == len(set(own))
+    area = sum(arc_polygon_area(q, disks) for q in pieces)
+    area += sum(math.pi * d[2] ** 2 for _, d, _ in placed)
+    assert area == pytest.approx(arc_polygon_area(sides, disks), rel=1e-9)

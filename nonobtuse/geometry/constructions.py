@@ -100,6 +100,76 @@ def apollonius(kinds, a, b, guess, *, max_iter=60):
     return x, y, r
 
 
+def apollonius_many(is_circle, a, b, guess, *, max_iter=16):
+    """:func:`apollonius` for many triples of sides at once (vectorised Newton).
+
+    Parameters
+    ----------
+    is_circle : (k, 3) bools, True for a circle side, False for a line.
+    a, b : (k, 3, 2) floats, as in :func:`tangency_residuals`.
+    guess : (k, 3) approximate solutions (x, y, r).
+
+    Returns
+    -------
+    (k, 3) solutions and a (k,) mask of the rows that converged to a disk of
+    positive radius with the residuals :func:`apollonius` accepts.  Each row
+    takes Newton steps as :func:`apollonius` does (the same Jacobian, solved
+    by elimination), stopping where its step is below the same bound or
+    where, near it, the steps stop shrinking (rounding noise: a row that would
+    go on to ``max_iter`` holds up the whole batch).  Fewer iterations than
+    :func:`apollonius` by default: from a sampled Voronoi vertex Newton takes
+    five to ten, and a row still far off after 16 is chaotic (it might land
+    on a solution far from its guess), so it is given up.  Cost: O(k) numpy
+    work per iteration.
+    """
+    is_circle = np.asarray(is_circle, dtype=bool)
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    sol = np.array(guess, dtype=float).reshape(-1, 3)
+    good = np.ones(len(sol), bool)
+    last = np.full(len(sol), np.inf)
+    idx = np.arange(len(sol))
+    with np.errstate(all="ignore"):
+        for _ in range(max_iter):
+            if not len(idx):
+                break
+            x, y, r = sol[idx, 0], sol[idx, 1], sol[idx, 2]
+            ai, bi, ci = a[idx], b[idx], is_circle[idx]
+            dx, dy = x[:, None] - ai[:, :, 0], y[:, None] - ai[:, :, 1]
+            d = np.hypot(dx, dy)
+            # a circle side's normal points from its centre to the disk's centre
+            nx = np.where(ci, dx / d, bi[:, :, 0])
+            ny = np.where(ci, dy / d, bi[:, :, 1])
+            f = np.where(ci, d - bi[:, :, 0], dx * bi[:, :, 0] + dy * bi[:, :, 1]) - r[:, None]
+            # Newton step: J s = f with rows J_k = (nx, ny, -1); the differences
+            # of rows 2 and 3 with row 1 give (sx, sy), then row 1 gives sr
+            p, q, g = nx[:, 1:] - nx[:, :1], ny[:, 1:] - ny[:, :1], f[:, 1:] - f[:, :1]
+            det = p[:, 0] * q[:, 1] - p[:, 1] * q[:, 0]
+            sx = (g[:, 0] * q[:, 1] - g[:, 1] * q[:, 0]) / det
+            sy = (p[:, 0] * g[:, 1] - p[:, 1] * g[:, 0]) / det
+            step = np.column_stack((sx, sy, nx[:, 0] * sx + ny[:, 0] * sy - f[:, 0]))
+            bad = (det == 0.0) | ~np.isfinite(step).all(axis=1) | (ci & (d == 0.0)).any(axis=1)
+            good[idx[bad]] = False
+            ok = ~bad
+            idx, step = idx[ok], step[ok]
+            sol[idx] -= step
+            rel = np.abs(step).sum(axis=1) / np.abs(sol[idx]).sum(axis=1)
+            # done: the step is below rounding, or near it and no longer shrinking
+            # (steps of a few ulps that go on for ever; the residuals decide)
+            done = (rel <= 4e-16) | ((rel < 1e-9) & (rel >= 0.5 * last[idx]))
+            last[idx] = rel
+            idx = idx[~done]
+        x, y, r = sol[:, 0], sol[:, 1], sol[:, 2]
+        good &= (r > 0.0) & np.isfinite(x) & np.isfinite(y)
+        dx, dy = x[:, None] - a[:, :, 0], y[:, None] - a[:, :, 1]
+        res = (
+            np.where(is_circle, np.hypot(dx, dy) - b[:, :, 0], dx * b[:, :, 0] + dy * b[:, :, 1])
+            - r[:, None]
+        )
+        good &= np.abs(res).max(axis=1) <= 1e-10 * r + 1e-13 * (np.abs(x) + np.abs(y))
+    return sol, good
+
+
 def tangency_point_circles(o1, r1, o2, r2):
     """Tangency point of two externally tangent circles, on the line of centres.
 

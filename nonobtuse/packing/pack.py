@@ -38,8 +38,10 @@ from .subdivide import (
     gather_rows,
     no_disk_message,
     piece_rows,
+    piece_rows_many,
     piece_sizes,
     split_polygon,
+    split_polygon_many,
     tangency_point,
 )
 
@@ -744,6 +746,10 @@ def _subdivide(b: _Builder, big, big_id):
     together (:func:`.subdivide.find_split_disks`), and then the regions are
     split in queue order, so that disks and regions are numbered as if one at
     a time.  A piece's side arrays are its parent's rows plus three new ones.
+    A big polygon gets several disjoint disks in one round
+    (:func:`.subdivide._many_disks`), which keeps the recursion a few levels
+    deep: its disks are placed (numbered in rank order), then the polygon is
+    closed and its pieces, the faces of its boundary and the disks, created.
 
     A four-sided region that none of the stage 2 constructions can take (a
     straight or reflex side in an uncentred configuration, rare) is split once
@@ -783,7 +789,7 @@ def _subdivide(b: _Builder, big, big_id):
             arr = table.take(gather_rows([level[i][1] for i in jobs]))
         sizes = [len(level[i][0]) for i in jobs]
         offsets = np.concatenate(([0], np.cumsum(sizes, dtype=np.int64)))
-        found = find_split_disks(arr, offsets, [m <= 4 for m in sizes], prefer)
+        found = find_split_disks(arr, offsets, [m <= 4 for m in sizes], prefer, many=True)
         new_sides: list[Side] = []
         job = {i: q for q, i in enumerate(jobs)}
         for i, (sides, _, rid) in enumerate(level):
@@ -803,8 +809,13 @@ def _subdivide(b: _Builder, big, big_id):
                 # arcs sweep more than pi can hide it from the samples): a disk on
                 # three consecutive sides still cuts off two three-sided regions and
                 # leaves a smaller polygon; the loop guard bounds the retries.
-                res = find_split_disk(arr.take(np.arange(first, first + m)), allow_consecutive=True)
-            disk, touch = res
+                alone = arr.take(np.arange(first, first + m))
+                res = [find_split_disk(alone, allow_consecutive=True)]
+            if len(res) > 1:
+                at = len(arr) + len(new_sides)
+                new_sides += _split_many(b, sides, arr, first, rid, res, queue, at)
+                continue
+            disk, touch = res[0]
             k = len(b.disks)
             pieces, _ = split_polygon(sides, arr, k, disk, touch, first)
             # the event's labels only when someone listens
@@ -819,6 +830,35 @@ def _subdivide(b: _Builder, big, big_id):
         if new_sides:
             table = SideArrays.concat((arr, b.arrays(new_sides)))
     return final
+
+
+def _split_many(b: _Builder, sides, arr, first, rid, found, queue, new):
+    """Split region ``rid`` by several disjoint disks at once (see :func:`.split_polygon_many`).
+
+    The disks are numbered in the order found, the pieces in boundary order;
+    the region's arrays are rows ``first``.. of ``arr``, and the pieces' new
+    sides, returned, will be rows ``new``.. of the next level's table.
+    """
+    k = len(b.disks)
+    placed = [(k + p, disk, touch) for p, (disk, touch) in enumerate(found)]
+    pieces, kept = split_polygon_many(sides, arr, placed, first)
+    if b.rec is not None:
+        # each disk's pieces: those with an arc of it
+        around: dict[int, list[int]] = {}
+        for piece in pieces:
+            for s in piece:
+                if s.disk is not None and s.disk >= k:
+                    around.setdefault(s.disk, []).append(len(piece))
+    for index, disk, touch in placed:
+        touches = tuple(_describe(sides[j]) for j in touch) if b.rec is not None else ()
+        counts = tuple(around[index]) if b.rec is not None else ()
+        b.add_disk(disk[0], disk[1], disk[2], "split", touches, counts)
+    b.close_region(rid)
+    out: list[Side] = []
+    for piece, rows, spec in zip(pieces, kept, piece_rows_many(kept, first, new), strict=True):
+        out += [s for s, j in zip(piece, rows, strict=True) if j < 0]
+        queue.append((piece, spec, b.open_region(piece)))
+    return out
 
 
 def _describe(s: Side):

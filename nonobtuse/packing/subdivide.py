@@ -18,10 +18,15 @@ inputs: the disk inscribed in a regular polygon touches every edge) splits the
 polygon into as many pieces, one per gap between consecutive tangencies.
 
 The search runs on many polygons at once (:func:`find_split_disks`: the
-regions of one level of the recursion): the samples, circumcircles, rankings
-and distance checks of all of them are a few numpy operations on one table of
-sides, and only the Delaunay triangulation and the Newton solve run per
-polygon.  Each polygon's disk is the one it would get alone.
+regions of one level of the recursion): the samples, circumcircles, rankings,
+Newton solves and distance checks of all of them are a few numpy operations on
+one table of sides, and only the Delaunay triangulation runs per polygon.
+Each polygon's disk is the one it would get alone.
+
+A big polygon's Delaunay triangulation holds far more valid disks than the one
+it needs: it gets many disjoint ones in one round (:func:`_many_disks`,
+:func:`split_polygon_many`), so that the recursion is a few levels deep instead
+of O(log m) levels that each sample and triangulate every side again.
 """
 
 from __future__ import annotations
@@ -29,10 +34,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import shapely
 from scipy.spatial import Delaunay, cKDTree
 
 from ..errors import ConstructionError
-from ..geometry.constructions import CIRCLE, LINE, apollonius
+from ..geometry.constructions import apollonius_many
 from .arcpolygon import Side, SideArrays, SideDistances, cw_angle, split_side
 
 #: relative tolerance for a tangency (a disk touching a fourth side)
@@ -42,6 +48,16 @@ EXTENT_MARGIN = 1e-9
 MAX_REFINE = 10
 EPS = 2.220446049250313e-16
 MAX_CANDIDATES = 64
+#: relative size of the noise on the samples (see :func:`_samples`)
+JITTER = 1e-6
+#: polygons of at least this many sides get several disks per round (:func:`_many_disks`)
+MANY_MIN = 32
+#: ... each of whose pieces alone has at least this many sides
+MANY_GAP = 4
+#: ... clear of each other by this share of their radii
+MANY_MARGIN = 0.05
+#: ... at most one per this many sides
+MANY_SHARE = 10
 
 
 def _rings(offsets):
@@ -63,7 +79,7 @@ def _samples(arr: SideArrays, counts, lengths, poly, prev, nxt):
     million).  ``lengths`` are the sides' lengths, ``poly`` the polygon of each
     row.  Returns (points, row of each point): each polygon's points together,
     its even samples first, then the grading at the sides' starts, then at
-    their ends.
+    their ends; every point a hair (:data:`JITTER`) off its side.
     """
     m = len(arr)
     lab = np.repeat(np.arange(m), counts)
@@ -91,7 +107,32 @@ def _samples(arr: SideArrays, counts, lengths, poly, prev, nxt):
         if poly[-1] > 0:
             order = np.argsort(poly[lab] * 3 + np.concatenate(blocks), kind="stable")
             lab, frac = lab[order], frac[order]
-    return arr.point_at(lab, frac), lab
+    pts = arr.point_at(lab, frac)
+    # Samples on a line or a circle are degenerate input for qhull, which then
+    # takes twice as long: a tiny fixed noise (a share of each sample's
+    # distance to its side's nearer end, so graded samples stay apart) puts
+    # them in general position; the Newton solve does not care.
+    room = np.minimum(frac, 1.0 - frac) * lengths[lab]
+    noise = np.random.default_rng(0).uniform(-1.0, 1.0, pts.shape)
+    return pts + (JITTER * room)[:, None] * noise, lab
+
+
+def _triangulate(pts, cuts):
+    """Delaunay triangles of each polygon's samples (rows ``cuts[q]:cuts[q+1]`` of ``pts``).
+
+    One qhull call per polygon, in local coordinates (far from the origin
+    qhull loses digits).  (One call for many small polygons, each in a cell
+    of a grid, is no faster: qhull's cost per point grows with the input.)
+    Returns (local samples, origin of each polygon, triangles as rows of ``pts``).
+    """
+    npts = np.diff(cuts)
+    origins = np.add.reduceat(pts, cuts[:-1], axis=0) / npts[:, None]
+    local = pts - np.repeat(origins, npts, axis=0)
+    tris = []
+    for q in range(len(npts)):
+        tri = Delaunay(local[cuts[q] : cuts[q + 1]], qhull_options="Qbb Qc Qz Q12").simplices
+        tris.append(tri + cuts[q])
+    return local, origins, np.concatenate(tris)
 
 
 def _initial_counts(arr: SideArrays):
@@ -136,15 +177,6 @@ def piece_sizes(idx, m):
     """Number of sides of each piece when a disk touches sides ``idx`` (sorted)."""
     k = len(idx)
     return [((idx[(q + 1) % k] - idx[q]) % m or m) + 2 for q in range(k)]
-
-
-def _side_equations(arr: SideArrays, j):
-    # plain floats: the Newton loop runs in Python, where numpy scalars are slow
-    if arr.is_arc[j]:
-        c = arr.centre[j]
-        return CIRCLE, (float(c[0]), float(c[1])), (float(arr.radius[j]), 0.0)
-    a, u = arr.start[j], arr.normal[j]
-    return LINE, (float(a[0]), float(a[1])), (float(u[0]), float(u[1]))
 
 
 def tangency_point(arr: SideArrays, j, x, r):
@@ -215,9 +247,8 @@ def _candidates(local, origins, tri, lab, poly, offsets, allow, prefer):
     as :func:`find_split_disk` says.  ``local``: the samples, each polygon's
     about its ``origins`` row; ``tri``: the triangles (rows of ``local``);
     ``lab``: the side (row of the table) of each sample; ``poly``: the polygon
-    of each side.  Returns (polygon, triple of sides counted from the
-    polygon's first, centre, radius) per candidate, at most
-    :data:`MAX_CANDIDATES` per polygon, each polygon's in rank order.
+    of each side.  Returns a :class:`_Found`: every candidate, each polygon's
+    in rank order.
     """
     tl = lab[tri]
     ok = (tl[:, 0] != tl[:, 1]) & (tl[:, 1] != tl[:, 2]) & (tl[:, 0] != tl[:, 2])
@@ -264,13 +295,145 @@ def _candidates(local, origins, tri, lab, poly, offsets, allow, prefer):
     start[1:] = tp[1:] != tp[:-1]
     group = np.cumsum(start) - 1
     pos = np.arange(len(tp)) - np.nonzero(start)[0][group]
-    top = pos < MAX_CANDIDATES
-    rank, tp = rank[top], tp[top]
-    centres = centres[rank] + origins[tp]
-    return tp.tolist(), tl[rank].tolist(), centres.tolist(), radii[rank].tolist()
+    smallest = np.minimum(np.minimum(s0, s1), s2)[rank]
+    return _Found(tp, tl[rank], centres[rank] + origins[tp], radii[rank], pos, smallest)
 
 
-def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer):
+class _Found:
+    """Candidates of :func:`_candidates`: polygon ``poly``, triple of sides ``triple``
+    (counted from the polygon's first), approximate centre and radius, position
+    ``pos`` in the polygon's ranking and ``smallest`` piece the triple cuts off."""
+
+    __slots__ = ("poly", "triple", "centre", "radius", "pos", "smallest")
+
+    def __init__(self, poly, triple, centre, radius, pos, smallest):
+        self.poly, self.triple, self.centre, self.radius = poly, triple, centre, radius
+        self.pos, self.smallest = pos, smallest
+
+    def take(self, idx):
+        return _Found(*(getattr(self, f)[idx] for f in _Found.__slots__))
+
+    def __len__(self):
+        return len(self.poly)
+
+
+def _solve(arr: SideArrays, offsets, found: _Found):
+    """Newton (:func:`.apollonius_many`) for every candidate; returns (disks, converged)."""
+    rows = offsets[found.poly][:, None] + found.triple
+    arc = arr.is_arc[rows]
+    a = np.where(arc[:, :, None], arr.centre[rows], arr.start[rows])
+    rad = np.stack((arr.radius[rows], np.zeros(rows.shape)), axis=2)
+    b = np.where(arc[:, :, None], rad, arr.normal[rows])
+    guess = np.column_stack((found.centre, found.radius))
+    return apollonius_many(arc, a, b, guess)
+
+
+def _tangency_points(arr: SideArrays, rows, x, r):
+    """:func:`tangency_point` of disk (x[i], r[i]) on side ``rows[i]``, for many i."""
+    o = arr.centre[rows]
+    v = x - o
+    d = np.hypot(v[:, 0], v[:, 1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        on_arc = o + arr.radius[rows][:, None] * v / d[:, None]
+    u = arr.normal[rows]
+    s = np.einsum("ij,ij->i", x - arr.start[rows], u)
+    on_line = x - s[:, None] * u
+    return np.where(arr.is_arc[rows][:, None], on_arc, on_line)
+
+
+def _within_many(arr: SideArrays, rows, t):
+    """:func:`_within` for many (side, point) pairs."""
+    o = arr.centre[rows]
+    off = (arr.angle0[rows] - np.arctan2(t[:, 1] - o[:, 1], t[:, 0] - o[:, 0])) % (2 * math.pi)
+    sw = arr.sweep[rows]
+    in_arc = (EXTENT_MARGIN * sw < off) & (off < sw * (1 - EXTENT_MARGIN))
+    a = arr.start[rows]
+    ab = arr.end[rows] - a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.einsum("ij,ij->i", t - a, ab) / np.einsum("ij,ij->i", ab, ab)
+    on_seg = (EXTENT_MARGIN < s) & (s < 1 - EXTENT_MARGIN)
+    return np.where(arr.is_arc[rows], in_arc, on_seg)
+
+
+def _check_disks(arr: SideArrays, dist, first, rows, disks, pc, pr):
+    """:func:`validate_disk` for many disks at once.
+
+    Disk i (row ``disks[i]``) is tangent to sides ``rows[i]`` (three rows of
+    ``arr``) of the polygon whose first row is ``first[i]``; pairs
+    ``(pc[k], pr[k])`` are the disks and the other sides of their polygons to
+    measure (every side within reach of the disk must be among them).
+    Returns (valid, touched) where ``touched[i]`` lists the sides the valid
+    disk i touches, sorted, counted from its polygon's first row.
+    """
+    x, r = disks[:, :2], disks[:, 2]
+    k = len(disks)
+    flat = rows.ravel()
+    c3 = np.repeat(np.arange(k), 3)
+    t = _tangency_points(arr, flat, x[c3], r[c3])
+    ok = _within_many(arr, flat, t).reshape(k, 3).all(axis=1)
+    # the three sides of the triple are tangent by construction: not measured
+    other = (pr != rows[pc, 0]) & (pr != rows[pc, 1]) & (pr != rows[pc, 2])
+    pc, pr = pc[other], pr[other]
+    d = dist.pairs(x[pc], pr)
+    # far from the origin, rounding of the coordinates themselves dominates
+    slack = r * TANGENT_TOL + 64 * EPS * (np.abs(x[:, 0]) + np.abs(x[:, 1]))
+    ok[pc[d < (r - slack)[pc]]] = False
+    near = d <= (r + slack)[pc]
+    ec, er = pc[near], pr[near]
+    if len(ec):
+        t = _tangency_points(arr, er, x[ec], r[ec])
+        ok[ec[~_within_many(arr, er, t)]] = False
+    # one disk cannot touch the same object twice
+    tc = np.concatenate((c3, ec))
+    trow = np.concatenate((flat, er))
+    obj = arr.obj[trow]
+    order = np.lexsort((obj, tc))
+    same = (tc[order][1:] == tc[order][:-1]) & (obj[order][1:] == obj[order][:-1])
+    ok[tc[order][1:][same]] = False
+    order = np.lexsort((trow, tc))
+    tc, trow = tc[order], trow[order] - first[tc[order]]
+    cuts = np.searchsorted(tc, np.arange(k + 1))
+    touched = [trow[cuts[i] : cuts[i + 1]] if ok[i] else None for i in range(k)]
+    return ok, touched
+
+
+def _side_boxes(arr: SideArrays):
+    """Bounding boxes (xmin, ymin, xmax, ymax) of the sides, exact for arcs."""
+    lo = np.minimum(arr.start, arr.end)
+    hi = np.maximum(arr.start, arr.end)
+    arc = np.nonzero(arr.is_arc)[0]
+    if len(arc):
+        c, rho = arr.centre[arc], arr.radius[arc]
+        for q, (ux, uy) in enumerate(((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))):
+            # the arc runs clockwise from angle0 through sweep: does it pass angle q pi / 2?
+            off = (arr.angle0[arc] - q * 0.5 * math.pi) % (2 * math.pi)
+            has = (off <= arr.sweep[arc]) | (arr.sweep[arc] >= 2 * math.pi)
+            p = c + rho[:, None] * np.array([ux, uy])
+            lo[arc] = np.where(has[:, None], np.minimum(lo[arc], p), lo[arc])
+            hi[arc] = np.where(has[:, None], np.maximum(hi[arc], p), hi[arc])
+    return lo, hi
+
+
+def _near_pairs(arr: SideArrays, a, z, disks, pad):
+    """(disk, side row) pairs with the side within ``pad[i]`` beyond disk i's radius.
+
+    The sides are rows ``a:z``; a box query (shapely's STRtree) so that a big
+    polygon's disks are measured against the few sides near each, not all of them.
+    """
+    lo, hi = _side_boxes(arr.take(np.arange(a, z)))
+    size = np.abs(lo).max(axis=1) + np.abs(hi).max(axis=1)
+    # a margin on the boxes covers their own rounding
+    lo, hi = lo - 1e-12 * size[:, None], hi + 1e-12 * size[:, None]
+    tree = shapely.STRtree(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
+    reach = disks[:, 2] + pad
+    q = shapely.box(
+        disks[:, 0] - reach, disks[:, 1] - reach, disks[:, 0] + reach, disks[:, 1] + reach
+    )
+    pc, pr = tree.query(q, predicate="intersects")
+    return pc, pr + a
+
+
+def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer, *, many=False):
     """:func:`find_split_disk` for several arc polygons at once.
 
     Polygon q is rows ``offsets[q]:offsets[q+1]`` of ``arr``;
@@ -278,9 +441,13 @@ def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer):
     per polygon.  Returns per polygon ``((x, y, r), touched sides)``, or None
     where no disk is found after refining the samples :data:`MAX_REFINE`
     times.  Each polygon gets the disk it would get alone (the same
-    candidates, tried in the same order).  Cost: a Delaunay triangulation and
-    a few Newton solves per polygon, and a fixed number of numpy operations on
-    all of them together per refinement.
+    candidates, tried in the same order).  Cost: a Delaunay triangulation per
+    polygon, and a fixed number of numpy operations on all of them together
+    per refinement and per candidate tried.
+
+    With ``many``, a polygon of at least :data:`MANY_MIN` sides gets a list
+    of disjoint disks (:func:`_many_disks`), the first one the disk it would
+    get alone; the others get a list of one.
     """
     offsets = np.asarray(offsets, dtype=np.int64)
     results: list = [None] * (len(offsets) - 1)
@@ -293,21 +460,19 @@ def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer):
         poly, prev, nxt = _rings(offsets)
         pts, lab = _samples(arr, counts, lengths, poly, prev, nxt)
         cuts = np.concatenate(([0], np.cumsum(np.bincount(poly[lab], minlength=len(todo)))))
-        locals_, origins, tris = [], [], []
-        for q in range(len(todo)):
-            # Delaunay in local coordinates: far from the origin qhull loses digits
-            p = pts[cuts[q] : cuts[q + 1]]
-            origins.append(p.mean(axis=0))
-            locals_.append(p - origins[-1])
-            tri = Delaunay(locals_[-1], qhull_options="Qbb Qc Qz Q12").simplices
-            tris.append(tri + cuts[q])
-        local = np.concatenate(locals_)
-        found = _candidates(
-            local, np.array(origins), np.concatenate(tris), lab, poly, offsets, allow, pref
-        )
-        done = _try_candidates(arr, offsets, allow, found)
+        local, origins, tri = _triangulate(pts, cuts)
+        found = _candidates(local, origins, tri, lab, poly, offsets, allow, pref)
+        sizes = np.diff(offsets)
+        big = (sizes >= MANY_MIN) & ~allow & (pref < 0) if many else np.zeros(len(todo), bool)
+        dist = SideDistances(arr)
+        alone = ~big[found.poly] & (found.pos < MAX_CANDIDATES)
+        done = _try_candidates(arr, dist, offsets, allow, found.take(alone))
+        for q in np.nonzero(big)[0].tolist():
+            res = _many_disks(arr, dist, offsets, q, found.take(found.poly == q))
+            if res is not None:
+                done[q] = res
         for q, res in done.items():
-            results[todo[q]] = res
+            results[todo[q]] = [res] if many and not big[q] else res
         left = [q for q in range(len(todo)) if q not in done]
         if not left or attempt + 1 == MAX_REFINE:
             break
@@ -325,55 +490,104 @@ def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer):
     return results
 
 
-def _try_candidates(arr, offsets, allow, found):
+def _try_candidates(arr, dist, offsets, allow, found: _Found):
     """Solve and validate each polygon's candidates in order; the first valid one wins.
 
-    Round k tries the k-th candidate of every polygon not decided yet, with
-    the distances to the sides computed for all of them together.  Returns
-    {polygon: (disk, touched sides)}.
+    Round k tries the k-th candidate of every polygon not decided yet, all of
+    them together (one vectorised Newton solve and validation; ``dist``: the
+    :class:`SideDistances` of ``arr``).  Returns {polygon: (disk, touched sides)}.
     """
-    poly, triples, centres, radii = found
-    # each polygon's candidates, in rank order
-    mine: dict[int, list[int]] = {}
-    for c, q in enumerate(poly):
-        mine.setdefault(q, []).append(c)
     done: dict[int, tuple] = {}
-    dist = None
-    pending = list(mine)
+    if not len(found):
+        return done
+    sizes = np.diff(offsets)
     k = 0
-    while pending:
-        trial = []
-        for q in pending:
-            c = mine[q][k]
-            eqs = [_side_equations(arr, offsets[q] + j) for j in triples[c]]
-            sol = apollonius(
-                [e[0] for e in eqs],
-                [e[1] for e in eqs],
-                [e[2] for e in eqs],
-                (centres[c][0], centres[c][1], radii[c]),
+    trial = found.take(found.pos == 0)
+    while len(trial):
+        disks, conv = _solve(arr, offsets, trial)
+        trial, disks = trial.take(conv), disks[conv]
+        if len(trial):
+            first = offsets[trial.poly]
+            n = sizes[trial.poly]
+            at = np.concatenate(([0], np.cumsum(n)))
+            pc = np.repeat(np.arange(len(trial)), n)
+            pr = np.arange(at[-1]) - np.repeat(at[:-1] - first, n)
+            ok, touched = _check_disks(
+                arr, dist, first, first[:, None] + trial.triple, disks, pc, pr
             )
-            if sol is not None:
-                trial.append((q, c, sol))
-        if trial:
-            if dist is None:
-                dist = SideDistances(arr)
-            # the distances from every trial disk's centre to its polygon's sides
-            first = offsets[[q for q, _, _ in trial]]
-            sizes = offsets[[q + 1 for q, _, _ in trial]] - first
-            at = np.concatenate(([0], np.cumsum(sizes)))
-            rows = np.arange(at[-1]) - np.repeat(at[:-1] - first, sizes)
-            xs = np.repeat(np.array([sol[:2] for _, _, sol in trial]), sizes, axis=0)
-            d = dist.pairs(xs, rows)
-            for i, (q, c, sol) in enumerate(trial):
-                touch = _validate(arr, first[i], triples[c], np.array(sol), d[at[i] : at[i + 1]])
-                if touch is None:
+            for i in np.nonzero(ok)[0].tolist():
+                q = int(trial.poly[i])
+                m = int(n[i])
+                touch = touched[i]
+                if not allow[q] and max(piece_sizes(touch.tolist(), m)) >= m:
                     continue
-                if not allow[q] and max(piece_sizes(touch.tolist(), sizes[i])) >= sizes[i]:
-                    continue
-                done[q] = (sol, touch)
+                done[q] = (tuple(disks[i].tolist()), touch)
         k += 1
-        pending = [q for q in pending if q not in done and k < len(mine[q])]
+        pick = found.pos == k
+        if done:
+            pick &= ~np.isin(found.poly, list(done))
+        trial = found.take(pick)
     return done
+
+
+def _many_disks(arr: SideArrays, dist, offsets, q, found: _Found):
+    """Several disjoint split disks for one big polygon (one round of Lemma 1, many times).
+
+    The Delaunay triangulation of a big polygon's samples gives far more valid
+    disks than the one :func:`_try_candidates` picks.  The first disk is that
+    one; then, in rank order, every other valid disk whose pieces alone would
+    all have at least :data:`MANY_GAP` sides and that stays clear (by
+    :data:`MANY_MARGIN` of the radii) of the disks taken so far, up to one per
+    :data:`MANY_SHARE` sides.  Disjoint disks inside the polygon do not cross,
+    so adding them one after the other gives the same pieces in any order, and
+    each one is tangent, in the piece it lies in, to the three sides it touches
+    here, not all consecutive (a gap of the disk holds at least one side of the
+    polygon or an arc of a disk taken before): Lemma 1's count of at most
+    m - 4 disks holds.  Returns a list of (disk, touched sides), or None if no
+    candidate is valid.
+    """
+    a, z = int(offsets[q]), int(offsets[q + 1])
+    m = z - a
+    pool = found.take((found.pos < MAX_CANDIDATES) | (found.smallest >= MANY_GAP))
+    disks, conv = _solve(arr, offsets, pool)
+    pool, disks = pool.take(conv), disks[conv]
+    if not len(pool):
+        return None
+    slack = disks[:, 2] * TANGENT_TOL + 64 * EPS * np.abs(disks[:, :2]).sum(axis=1)
+    pc, pr = _near_pairs(arr, a, z, disks, 2 * slack)
+    first = np.full(len(pool), a)
+    ok, touched = _check_disks(arr, dist, first, a + pool.triple, disks, pc, pr)
+    pieces = [piece_sizes(t.tolist(), m) if ok[i] else [] for i, t in enumerate(touched)]
+    # the disk the polygon would get alone: the first valid one of its ranking
+    alone = np.nonzero(ok & (pool.pos < MAX_CANDIDATES))[0].tolist()
+    winner = next((i for i in alone if max(pieces[i]) < m), None)
+    if winner is None:
+        return None
+    fits = [i for i in np.nonzero(ok)[0].tolist() if i != winner and min(pieces[i]) >= MANY_GAP]
+    out = [(tuple(disks[winner].tolist()), touched[winner])]
+    if not fits:
+        return out
+    cand = np.array([winner] + fits)
+    # pairs of candidate disks closer than the margin (box query, then exact)
+    x, r = disks[cand, :2], disks[cand, 2] * (1 + MANY_MARGIN)
+    boxes = shapely.box(x[:, 0] - r, x[:, 1] - r, x[:, 0] + r, x[:, 1] + r)
+    i, j = shapely.STRtree(boxes).query(boxes, predicate="intersects")
+    close = (i != j) & (np.hypot(*(x[i] - x[j]).T) < r[i] + r[j])
+    i, j = i[close], j[close]
+    order = np.argsort(i, kind="stable")
+    i, j = i[order], j[order]
+    cuts = np.searchsorted(i, np.arange(len(cand) + 1))
+    blocked = np.zeros(len(cand), bool)
+    limit = max(1, m // MANY_SHARE)
+    for c in range(len(cand)):
+        if blocked[c]:
+            continue
+        if c:
+            out.append((tuple(disks[cand[c]].tolist()), touched[cand[c]]))
+            if len(out) >= limit:
+                break
+        blocked[j[cuts[c] : cuts[c + 1]]] = True
+    return out
 
 
 def find_split_disk(arr: SideArrays, *, allow_consecutive=False, prefer=None):
@@ -425,6 +639,108 @@ def split_polygon(sides, arr: SideArrays, disk_index, disk, touch, first=0):
     return pieces, points
 
 
+def split_polygon_many(sides, arr: SideArrays, placed, first=0):
+    """The pieces of an arc polygon cut by several disjoint disks.
+
+    ``placed``: (disk index, (x, y, r), touched sides) per disk.  The pieces
+    are the faces of the polygon's boundary and the disks: from a tangency
+    point along the boundary to the next tangency point (of disk E), then
+    clockwise along E's arc back to E's tangency point before that one, and
+    along the boundary again, until the walk closes.  With one disk these are
+    the pieces of :func:`split_polygon`.  Returns (pieces, kept) where
+    ``kept[q][i]`` is the polygon's side that side i of piece q is (the rows
+    ``first``.. of ``arr`` hold the polygon's arrays), or -1 for a new side
+    (a cut side or an arc).  The pieces are ordered by their first tangency
+    point along the boundary.
+    """
+    m = len(sides)
+    # every tangency point: (side, position along it, disk, point)
+    events = []
+    for p, (_, disk, touch) in enumerate(placed):
+        x, r = (disk[0], disk[1]), disk[2]
+        for j in touch:
+            j = int(j)
+            t = tangency_point(arr, first + j, x, r)
+            if arr.is_arc[first + j]:
+                at = cw_angle(tuple(arr.centre[first + j]), sides[j].start, t)
+            else:
+                a, b = arr.start[first + j], arr.end[first + j]
+                at = float((t[0] - a[0]) * (b[0] - a[0]) + (t[1] - a[1]) * (b[1] - a[1]))
+            events.append((j, at, p, t))
+    events.sort(key=lambda e: (e[0], e[1]))
+    n = len(events)
+    # each disk's tangency points in boundary order: the one before each
+    before = [0] * n
+    last: dict[int, int] = {}
+    for e in range(n):
+        p = events[e][2]
+        if p in last:
+            before[e] = last[p]
+        last[p] = e
+    # ... and before a disk's first one, its last
+    firsts: dict[int, int] = {}
+    for e in range(n):
+        firsts.setdefault(events[e][2], e)
+    for p, e in firsts.items():
+        before[e] = last[p]
+    pieces, kept = [], []
+    seen = [False] * n
+    for e0 in range(n):
+        if seen[e0]:
+            continue
+        body: list[Side] = []
+        rows: list[int] = []
+        e = e0
+        while not seen[e]:
+            seen[e] = True
+            f = (e + 1) % n
+            j, _, _, t = events[e]
+            k, _, p, u = events[f]
+            centre_j = tuple(arr.centre[first + j]) if arr.is_arc[first + j] else None
+            tail = split_side(sides[j], t, centre_j)[1]
+            if j == k and f != 0:
+                # two tangency points on one side: the piece of it between them
+                body.append(split_side(tail, u, centre_j)[0])
+                rows.append(-1)
+            else:
+                centre_k = tuple(arr.centre[first + k]) if arr.is_arc[first + k] else None
+                body.append(tail)
+                between = range(j + 1, k) if j < k else [*range(j + 1, m), *range(k)]
+                body += [sides[i] for i in between]
+                rows.append(-1)
+                rows += between
+                body.append(split_side(sides[k], u, centre_k)[0])
+                rows.append(-1)
+            g = before[f]
+            v = events[g][3]
+            index, disk, _ = placed[p]
+            x = (disk[0], disk[1])
+            body.append(Side(index, -1, u, v, cw_angle(x, u, v) or 2 * math.pi))
+            rows.append(-1)
+            e = g
+        pieces.append(body)
+        kept.append(rows)
+    return pieces, kept
+
+
+def piece_rows_many(kept, first, new):
+    """Table rows of the pieces of :func:`split_polygon_many`, for :func:`gather_rows`.
+
+    The polygon's sides are rows ``first``.. of a table; the pieces' new sides
+    follow from row ``new`` on, piece after piece in order.  Returns one array
+    of rows per piece.
+    """
+    out = []
+    for rows in kept:
+        r = np.array(rows, dtype=np.int64)
+        fresh = r < 0
+        r[~fresh] += first
+        r[fresh] = new + np.arange(np.count_nonzero(fresh))
+        new += int(np.count_nonzero(fresh))
+        out.append(r)
+    return out
+
+
 def piece_rows(pieces, first, m, touch, new):
     """Where the sides of each piece of :func:`split_polygon` are, for :func:`gather_rows`.
 
@@ -439,7 +755,26 @@ def piece_rows(pieces, first, m, touch, new):
 
 
 def gather_rows(specs):
-    """The table rows of the pieces described by :func:`piece_rows`, one after the other."""
+    """The table rows of the pieces described by :func:`piece_rows` (tuples) or
+    :func:`piece_rows_many` (arrays), one after the other."""
+    arrays = [i for i, sp in enumerate(specs) if isinstance(sp, np.ndarray)]
+    if not arrays:
+        return _gather_tuples(specs)
+    tuples = [i for i, sp in enumerate(specs) if not isinstance(sp, np.ndarray)]
+    sizes = np.array([len(sp) if isinstance(sp, np.ndarray) else sp[4] + 3 for sp in specs])
+    starts = np.cumsum(sizes) - sizes
+    out = np.empty(int(sizes.sum()), np.int64)
+    if tuples:
+        is_tuple = np.ones(len(specs), bool)
+        is_tuple[arrays] = False
+        out[np.repeat(is_tuple, sizes)] = _gather_tuples([specs[i] for i in tuples])
+    for i in arrays:
+        out[starts[i] : starts[i] + sizes[i]] = specs[i]
+    return out
+
+
+def _gather_tuples(specs):
+    """:func:`gather_rows` of tuple specs only (vectorised)."""
     new, first, m, a, kept = (np.array(c, dtype=np.int64) for c in zip(*specs, strict=True))
     sizes = kept + 3
     starts = np.cumsum(sizes) - sizes
