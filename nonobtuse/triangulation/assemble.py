@@ -12,6 +12,7 @@ Points are merged by their exact coordinates.
 from __future__ import annotations
 
 import math
+from itertools import chain
 
 import numpy as np
 
@@ -29,10 +30,10 @@ def side_objects(sides, disks, edge_normal):
     objs = []
     for s in sides:
         if s.disk is None:
-            objs.append(Obj(edge=s.edge, normal=tuple(edge_normal[s.edge])))
+            objs.append(Obj(edge=s.edge, normal=tuple(edge_normal[s.edge].tolist())))
         else:
-            x, y, r = disks[s.disk]
-            objs.append(Obj(centre=(float(x), float(y)), radius=float(r)))
+            x, y, r = disks[s.disk].tolist()
+            objs.append(Obj(centre=(x, y), radius=r))
     return objs
 
 
@@ -49,7 +50,7 @@ def classify(packing, region) -> str:
         return "three-sided straight" if any(s.disk is None for s in sides) else "three-sided arcs"
     if any(s.disk is not None and s.sweep > math.pi for s in sides):
         return "four-sided reflex"
-    ts = [s.start for s in sides]
+    ts = tangency_points(sides)
     c = _circle_centre(ts)
     if c is not None and all(orient(ts[i], ts[(i + 1) % 4], c) > 0 for i in range(4)):
         return "four-sided centred"
@@ -79,7 +80,20 @@ def triangulate_sides(sides, holds_vertex, disks, edge_start, edge_end, edge_nor
         return point_on_segment(edge_start[e], edge_end[e], p)
 
     objs = side_objects(sides, disks, edge_normal)
-    ts = [s.start for s in sides]
+    return _triangulate(objs, tangency_points(sides), holds_vertex, on_edge)
+
+
+def tangency_points(sides):
+    """The region's vertices t_i (where side i starts), as pairs of Python floats.
+
+    The same doubles: numpy scalars would make every operation of the
+    constructions several times slower.
+    """
+    return [(float(s.start[0]), float(s.start[1])) for s in sides]
+
+
+def _triangulate(objs, ts, holds_vertex, on_edge):
+    """:func:`triangulate_sides` for the region's objects and tangency points."""
     if holds_vertex:
         return triangulate_corner(augmented_polygon(objs, ts)), "corner", ()
     if len(objs) == 3:
@@ -90,60 +104,201 @@ def triangulate_sides(sides, holds_vertex, disks, edge_start, edge_end, edge_nor
     raise ConstructionError(f"remainder region with {len(objs)} sides")
 
 
+def _region_triangulator(packing):
+    """:func:`triangulate_region` for the regions of one packing, each object made once.
+
+    A disk borders about six regions: its :class:`Obj` is built at its first
+    and reused (they are immutable), as are the straight sides'.
+    """
+    disks = packing.disks.tolist()
+    edge_start, edge_end, edge_normal = packing.edge_start, packing.edge_end, packing.edge_normal
+    made: dict[tuple[bool, int], Obj] = {}
+
+    def on_edge(e, p):
+        return point_on_segment(edge_start[e], edge_end[e], p)
+
+    def obj(s):
+        key = (s.disk is None, s.edge if s.disk is None else s.disk)
+        o = made.get(key)
+        if o is None:
+            if s.disk is None:
+                o = Obj(edge=s.edge, normal=tuple(edge_normal[s.edge].tolist()))
+            else:
+                x, y, r = disks[s.disk]
+                o = Obj(centre=(x, y), radius=r)
+            made[key] = o
+        return o
+
+    def triangulate(region):
+        sides = region.sides
+        objs = [obj(s) for s in sides]
+        return _triangulate(objs, tangency_points(sides), region.holds_vertex, on_edge)
+
+    return triangulate
+
+
 def assemble(packing, *, recorder=None):
-    """Triangulate every region; returns (points, triangles, kinds, extra disks)."""
-    index: dict[tuple[float, float], int] = {}
-    points: list[tuple[float, float]] = []
-    triangles: list[tuple[int, int, int]] = []
-    kinds: list[str] = []
-    extra = []
-    # input vertices first, in ring order, then point holes
-    for p in packing.vertices:
-        key = (float(p[0]), float(p[1]))
-        index.setdefault(key, len(points))
-        if len(points) < len(index):
-            points.append(key)
-    for p in np.asarray(packing.region.points, float).reshape(-1, 2):
-        key = (float(p[0]), float(p[1]))
-        if key not in index:
-            index[key] = len(points)
-            points.append(key)
-    if recorder is not None:
+    """Triangulate every region; returns (points, triangles, kinds, extra disks).
+
+    Points are numbered in the order they are first met: P's vertices in ring
+    order, the point holes, then the corners of the regions' triangles, region
+    by region; equal coordinates are one point (:func:`first_seen`).  The
+    regions are triangulated first and merged at once, so the cost beyond the
+    constructions is a sort of all triangle corners, O(m log m).  With a
+    recorder the events are those of a region-by-region merge, in that order
+    (also when a region fails: the regions before it, then its classification).
+    """
+    rec = recorder is not None
+    if rec:
         recorder.emit(StageStarted("triangulation"))
-    for q, region in enumerate(packing.regions):
-        if recorder is not None:
-            recorder.emit(RegionClassified(q, region.id, classify(packing, region), region.n_sides))
-        done = packing.constructions.get(q)
-        tris, name, disks = done if done is not None else triangulate_region(packing, region)
-        if tris is None:
-            raise ConstructionError(
-                f"no nonobtuse triangulation found for remainder region {q} "
-                f"({region.n_sides} sides)"
-            )
-        first_new = len(points)
-        ids = []
-        for t in tris:
-            tri = []
-            for p in t:
-                key = (float(p[0]), float(p[1]))
-                k = index.get(key)
-                if k is None:
-                    k = index[key] = len(points)
-                    points.append(key)
-                tri.append(k)
-            ids.append(tuple(tri))
-        triangles += ids
-        kinds += [name] * len(ids)
-        for d in disks:
-            extra.append(d)
-            if recorder is not None:
-                k = len(packing.disks) + len(extra) - 1
-                recorder.emit(DiskPlaced(k, "centring", tuple(d), (f"region {q}",)))
-        if recorder is not None:
-            recorder.emit(RegionTriangulated(q, name, tuple(ids), tuple(points[first_new:])))
+    results = []  # (triangles, construction, extra disks) of each region
+    cases = []
+    failure = None
+    triangulate = _region_triangulator(packing)
+    try:
+        for q, region in enumerate(packing.regions):
+            if rec:
+                cases.append(classify(packing, region))
+            done = packing.constructions.get(q)
+            res = done if done is not None else triangulate(region)
+            if res[0] is None:
+                raise ConstructionError(
+                    f"no nonobtuse triangulation found for remainder region {q} "
+                    f"({region.n_sides} sides)"
+                )
+            results.append(res)
+    except Exception as exc:
+        if not rec:
+            raise
+        failure = exc
+    counts = [len(tris) for tris, _, _ in results]
+    corners = np.fromiter(
+        chain.from_iterable(chain.from_iterable(chain.from_iterable(r[0] for r in results))),
+        np.float64,
+        count=6 * sum(counts),
+    ).reshape(-1, 2)
+    given = np.concatenate(
+        (
+            np.asarray(packing.vertices, np.float64).reshape(-1, 2),
+            np.asarray(packing.region.points, np.float64).reshape(-1, 2),
+        )
+    )
+    every = np.concatenate((given, corners))
+    first, ids = first_seen(every)
+    points = every[first]
+    triangles = ids[len(given) :].reshape(-1, 3)
+    kinds = np.repeat(np.array([name for _, name, _ in results], dtype=object), counts)
+    extra = [d for _, _, disks in results for d in disks]
+    if rec:
+        # region q's new points are those first met among its corners
+        offsets = len(given) + 3 * np.concatenate(([0], np.cumsum(counts, dtype=np.int64)))
+        new = np.searchsorted(first, offsets).tolist()
+        _emit_regions(recorder, packing, results, cases, new, points, triangles)
+        if failure is not None:
+            q = len(results)
+            region = packing.regions[q]
+            if len(cases) > q:
+                recorder.emit(RegionClassified(q, region.id, cases[q], region.n_sides))
+            raise failure
     return (
-        np.array(points, dtype=np.float64).reshape(-1, 2),
-        np.array(triangles, dtype=np.int64).reshape(-1, 3),
-        np.array(kinds, dtype=object),
+        points,
+        triangles,
+        kinds,
         np.array(extra, dtype=np.float64).reshape(-1, 3),
     )
+
+
+def _emit_regions(recorder, packing, results, cases, new, points, triangles):
+    """The events of a region-by-region assembly: classified, its disks, triangulated.
+
+    Region q's triangles follow region q - 1's; its new points are
+    ``points[new[q]:new[q + 1]]``.
+    """
+    k = len(packing.disks)
+    end = 0
+    # tuples straight from columns: no list per row for the collector to scan
+    points = list(zip(*points.T.tolist(), strict=True))
+    triangles = list(zip(*triangles.T.tolist(), strict=True))
+    for q, (tris, name, disks) in enumerate(results):
+        region = packing.regions[q]
+        recorder.emit(RegionClassified(q, region.id, cases[q], region.n_sides))
+        for d in disks:
+            recorder.emit(DiskPlaced(k, "centring", tuple(d), (f"region {q}",)))
+            k += 1
+        start, end = end, end + len(tris)
+        ids = tuple(triangles[start:end])
+        made = tuple(points[new[q] : new[q + 1]])
+        recorder.emit(RegionTriangulated(q, name, ids, made))
+
+
+def first_seen(xy):
+    """Merge equal points, numbering them in the order they are first met.
+
+    Returns ``(first, ids)``: the rows of ``xy`` (n, 2) that hold a point's
+    first occurrence, ascending, and for every row the number of its point, so
+    ``xy[first][ids] == xy`` and the numbering is a dict's first-seen order.
+    Equal means equal as doubles (-0.0 is 0.0; no NaN is expected).
+
+    The rows are grouped by a 64-bit hash of their coordinates' bits: one sort
+    of (hash, row) packed in a uint64, O(n log n), so each group lists its rows
+    in order.  Groups whose rows are not all the same point (hash collisions,
+    a handful among millions) are regrouped exactly by a lexicographic sort.
+    """
+    n = len(xy)
+    rows = np.arange(n, dtype=np.int64)
+    if n == 0:
+        return rows, rows
+    # adding 0.0 turns -0.0 into 0.0 and changes no other double, so equal
+    # coordinates have equal bits
+    bits = np.ascontiguousarray(xy, dtype=np.float64) + 0.0
+    bits = bits.view(np.uint64)
+    bx, by = bits[:, 0], bits[:, 1]
+    rep = _representatives(bx, by, _mix(bx, by))
+    first = np.flatnonzero(rep == rows)
+    number = np.cumsum(rep == rows, dtype=np.int64) - 1
+    return first, number[rep]
+
+
+def _mix(bx, by):
+    """A 64-bit hash of two 64-bit patterns (the splitmix64 finaliser of a combination).
+
+    Unsigned array arithmetic wraps modulo 2**64, as the finaliser wants.
+    """
+    h = bx * np.uint64(0x9E3779B97F4A7C15) + by
+    h ^= h >> np.uint64(31)
+    h *= np.uint64(0xBF58476D1CE4E5B9)
+    h ^= h >> np.uint64(27)
+    h *= np.uint64(0x94D049BB133111EB)
+    h ^= h >> np.uint64(31)
+    return h
+
+
+def _representatives(bx, by, h):
+    """For every row, the first row with the same (bx, by): the head of its group."""
+    n = len(bx)
+    shift = np.uint64(max(1, (n - 1).bit_length()))
+    # hash in the high bits, row in the low: sorting orders each group by row
+    packed = np.sort(((h >> shift) << shift) | np.arange(n, dtype=np.uint64))
+    order = (packed & ((np.uint64(1) << shift) - np.uint64(1))).astype(np.int64)
+    key = packed >> shift
+    head = np.ones(n, dtype=bool)
+    head[1:] = key[1:] != key[:-1]
+    heads = order[np.maximum.accumulate(np.where(head, np.arange(n), 0))]
+    rep = np.empty(n, dtype=np.int64)
+    rep[order] = heads
+    clash = (bx[order] != bx[heads]) | (by[order] != by[heads])
+    if clash.any():
+        group = np.cumsum(head) - 1
+        redo = order[np.isin(group, group[clash])]
+        rep[redo] = _representatives_exact(bx[redo], by[redo], redo)
+    return rep
+
+
+def _representatives_exact(bx, by, rows):
+    """:func:`_representatives` for a few rows, by a lexicographic sort of (bx, by, row)."""
+    k = np.lexsort((rows, by, bx))
+    head = np.ones(len(k), dtype=bool)
+    head[1:] = (bx[k][1:] != bx[k][:-1]) | (by[k][1:] != by[k][:-1])
+    out = np.empty(len(k), dtype=np.int64)
+    out[k] = rows[k][np.maximum.accumulate(np.where(head, np.arange(len(k)), 0))]
+    return out

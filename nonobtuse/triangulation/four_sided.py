@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 
 from ..geometry.constructions import circumcentre, pole, radical_foot
-from .common import ANGLE_SLACK, HALF_PI, Obj, angle_at, fan, good, midpoint, rounding_slack
+from .common import Obj, fan, good, has_sliver, midpoint, nonobtuse_at
 
 
 def augmented_polygon(objs, ts):
@@ -71,12 +71,13 @@ def _ear_point(ob, t_a, t_b, on_edge, line=None):
     return p
 
 
-def power_fan(objs, ts, diagonal, on_edge):
+def power_fan(objs, ts, diagonal, on_edge, fewer_than=None):
     """The power fan with the diagonal through objects (diagonal, diagonal + 2).
 
     One diagonal object may be a straight side: then q is the foot of the
     other diagonal disk's centre on it (a safe Steiner point on P's boundary)
-    and both ear points lie on that side.
+    and both ear points lie on that side.  With ``fewer_than``, fans of that
+    many triangles or more are not checked (None): they cannot win.
     """
     k = (diagonal + 3) % 4  # rotate so that the diagonal objects sit at 1 and 3
     objs = objs[k:] + objs[:k]
@@ -85,6 +86,8 @@ def power_fan(objs, ts, diagonal, on_edge):
     if d1.is_line and d3.is_line:
         return None
     line = d1 if d1.is_line else d3 if d3.is_line else None
+    if fewer_than is not None and _fan_size(objs[0], objs[2], d1, d3) >= fewer_than:
+        return None
     p0 = _ear_point(objs[0], ts[0], ts[1], on_edge, line)
     p2 = _ear_point(objs[2], ts[2], ts[3], on_edge, line)
     if p0 is None or p2 is None:
@@ -114,7 +117,7 @@ def power_fan(objs, ts, diagonal, on_edge):
             skip = None
         halves.append((p, poly, skip))
     o1, o3 = d1.centre, d3.centre
-    merged = line is None and all(angle_at(o1, p, o3) <= HALF_PI + ANGLE_SLACK for p in (p0, p2))
+    merged = line is None and all(nonobtuse_at(o1, p, o3) for p in (p0, p2))
     for use_q in (False, True) if merged else (True,):
         tris = []
         for p, poly, skip in halves:
@@ -125,24 +128,51 @@ def power_fan(objs, ts, diagonal, on_edge):
                 ring = poly[:i] + poly[i + 1 :]
                 skip = None if skip is None else (skip if skip < i else skip - 1)
             tris += fan(p, ring, skip)
+        if fewer_than is not None and len(tris) >= fewer_than:
+            continue
         if good(tris):
             return tris
     return None
 
 
+def _fan_size(ear0, ear2, d1, d3):
+    """The fewest triangles :func:`power_fan` can give for these objects.
+
+    Each half's fan has a triangle per edge of its ring (ta, the ear's
+    centre, tb, the diagonal centres, q when used) but the edge holding p when
+    an object of the half is straight; q comes in when a diagonal object is
+    straight (or p's angle over the diagonal is obtuse), adding one per half.
+    """
+    size = 2 if d1.is_line or d3.is_line else 0
+    for ear in (ear0, ear2):
+        objs = (ear, d1, d3)
+        size += 5 - sum(o.is_line for o in objs) - any(o.is_line for o in objs)
+    return size
+
+
 def _circle_centre(ts):
-    """Centre of the circle through the four tangency points (Lemma 3)."""
-    best = None
-    for drop in range(4):
-        a, b, c = (ts[i] for i in range(4) if i != drop)
-        area = abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
-        if best is None or area > best[0]:
-            best = (area, (a, b, c))
-    return circumcentre(*best[1])
+    """Centre of the circle through the four tangency points (Lemma 3).
+
+    Taken through the three of them that span the largest triangle (the first
+    such, dropping t0, t1, t2 or t3 in turn), the best conditioned.
+    """
+    t0, t1, t2, t3 = ts
+    best = area = None
+    for a, b, c in ((t1, t2, t3), (t0, t2, t3), (t0, t1, t3), (t0, t1, t2)):
+        s = abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+        if best is None or s > area:
+            best, area = (a, b, c), s
+    return circumcentre(*best)
 
 
-def kites(objs, ts, on_edge):
-    """Lemma 4's kites around the centre of the circle through R's vertices."""
+def kites(objs, ts, on_edge, fewer_than=None):
+    """Lemma 4's kites around the centre of the circle through R's vertices.
+
+    With ``fewer_than``, kites of that many triangles or more are not checked (None).
+    """
+    # a straight side's kite is one triangle or two, a disk's two or four
+    if fewer_than is not None and sum(1 if o.is_line else 2 for o in objs) >= fewer_than:
+        return None
     c = _circle_centre(ts)
     if c is None:
         return None
@@ -150,26 +180,22 @@ def kites(objs, ts, on_edge):
     for i, ob in enumerate(objs):
         ta, tb = ts[i], ts[(i + 1) % 4]
         if ob.is_line:
-            if angle_at(ta, c, tb) <= HALF_PI + ANGLE_SLACK:
+            if nonobtuse_at(ta, c, tb):
                 tris.append((ta, tb, c))
             else:
                 m = on_edge(ob.edge, midpoint(ta, tb))
                 tris += [(m, tb, c), (m, c, ta)]
             continue
         o = ob.centre
-        if (
-            angle_at(o, ta, c) <= HALF_PI + ANGLE_SLACK
-            and angle_at(c, tb, o) <= HALF_PI + ANGLE_SLACK
-        ):
+        if nonobtuse_at(o, ta, c) and nonobtuse_at(c, tb, o):
             tris += [(ta, o, c), (o, tb, c)]
-        elif (
-            angle_at(ta, o, tb) <= HALF_PI + ANGLE_SLACK
-            and angle_at(tb, c, ta) <= HALF_PI + ANGLE_SLACK
-        ):
+        elif nonobtuse_at(ta, o, tb) and nonobtuse_at(tb, c, ta):
             tris += [(ta, o, tb), (ta, tb, c)]
         else:
             m = midpoint(ta, tb)
             tris += [(m, ta, o), (m, o, tb), (m, tb, c), (m, c, ta)]
+    if fewer_than is not None and len(tris) >= fewer_than:
+        return None
     return tris if good(tris) else None
 
 
@@ -196,13 +222,20 @@ def centring_disk(ca: Obj, cb: Obj):
 def triangulate_four_sided(objs, ts, on_edge, line_point, *, allow_centring=True):
     """Best triangulation of a four-sided R+: (triangles, construction, extra disks)."""
     best = None
-    for name, tris in (
-        ("four-sided power fan", power_fan(objs, ts, 1, on_edge)),
-        ("four-sided power fan", power_fan(objs, ts, 0, on_edge)),
-        ("four-sided kites", kites(objs, ts, on_edge)),
+    cost = None
+    for name, build, args in (
+        ("four-sided power fan", power_fan, (objs, ts, 1, on_edge)),
+        ("four-sided power fan", power_fan, (objs, ts, 0, on_edge)),
+        ("four-sided kites", kites, (objs, ts, on_edge)),
     ):
-        if tris is not None and (best is None or _cost(tris) < _cost(best[0])):
-            best = (tris, name, ())
+        # against a best without slivers only a shorter candidate can win: longer
+        # ones are not checked (the choice is the same)
+        tris = build(*args, None if cost is None or cost[0] else cost[1])
+        if tris is None:
+            continue
+        rank = _cost(tris)
+        if cost is None or rank < cost:
+            best, cost = (tris, name, ()), rank
     if best is not None or not allow_centring:
         return best if best is not None else (None, None, ())
     for a in (0, 1):
@@ -223,15 +256,16 @@ def triangulate_four_sided(objs, ts, on_edge, line_point, *, allow_centring=True
         if tr1 is None or tr2 is None:
             continue
         tris = tr1 + tr2
-        if best is None or _cost(tris) < _cost(best[0]):
-            best = (tris, "four-sided centring disk", ((c[0], c[1], r),))
+        rank = _cost(tris)
+        if cost is None or rank < cost:
+            best, cost = (tris, "four-sided centring disk", ((c[0], c[1], r),)), rank
     return best if best is not None else (None, None, ())
 
 
 def _cost(tris):
     """Rank of a candidate triangulation: slivers whose right angles rounding can
     tip over by more than 1e-11 rad last, then fewest triangles."""
-    return (max(rounding_slack(t) for t in tris) > 1e-11, len(tris))
+    return (has_sliver(tris, 1e-11), len(tris))
 
 
 def _centring(ca, cb, line_point):

@@ -18,7 +18,7 @@ four triangles joining s to R+ are right-angled at the tangency points.
 from __future__ import annotations
 
 from ..geometry.constructions import incentre
-from .common import ANGLE_SLACK, HALF_PI, angle_at, fan, good, midpoint
+from .common import fan, good, midpoint, nonobtuse_at
 
 
 def triangulate_three_sided(objs, ts, on_edge):
@@ -26,7 +26,7 @@ def triangulate_three_sided(objs, ts, on_edge):
     lines = [i for i, o in enumerate(objs) if o.is_line]
     if not lines:
         o = [ob.centre for ob in objs]
-        if all(angle_at(o[i - 1], o[i], o[(i + 1) % 3]) <= HALF_PI + ANGLE_SLACK for i in range(3)):
+        if all(nonobtuse_at(o[i - 1], o[i], o[(i + 1) % 3]) for i in range(3)):
             tris = [(ts[i], o[i], ts[(i + 1) % 3]) for i in range(3)] + [tuple(ts)]
             if good(tris):
                 return tris, "three-arc contact"
