@@ -29,7 +29,7 @@ def plain_triangulation(corners):
 
     def allowed(i, k, j):
         t = (corners[i], corners[k], corners[j])
-        if not orient(*t) > 0 or max_angle(t) > HALF_PI + rounding_slack(t):
+        if not orient(*t) > 0 or max_angle(t) > HALF_PI + min(rounding_slack(t), simp.SLACK_CAP):
             return False
         a, b, c = t
         for q, p in enumerate(corners):
@@ -281,6 +281,22 @@ def test_centre_of_a_regular_hexagon_stays():
     points, triangles, kinds = simplify(pts, tris, [True] * 6 + [False])
     assert np.array_equal(points, pts) and np.array_equal(triangles, tris)
     assert list(kinds) == ["given"] * 6
+
+
+def test_no_simplified_sliver_beyond_the_slack_cap(monkeypatch):
+    # without the point the star is one long right triangle (legs 1 and 1e-7)
+    # whose angle at b is 90 degrees + 1e-8: inside stage 2's rounding slack
+    # for such a triangle (3.6e-8) but a choice here, not a construction
+    a, b, c = (-1.0, 0.0), (0.0, 0.0), (1e-15, 1e-7)
+    assert max_angle((a, b, c)) - HALF_PI == pytest.approx(1e-8, rel=1e-6)
+    pts = [a, b, c, (-0.4, 0.4e-7)]
+    tris = [(0, 1, 3), (1, 2, 3), (2, 0, 3)]
+    points, triangles, _ = simplify(pts, tris, [True] * 3 + [False])
+    assert len(points) == 4 and np.array_equal(triangles, tris)
+    # with stage 2's slack the point would go
+    monkeypatch.setattr(simp, "SLACK_CAP", np.inf)
+    points, triangles, _ = simplify(pts, tris, [True] * 3 + [False])
+    assert len(points) == 3 and len(triangles) == 1
 
 
 def test_point_on_the_boundary_goes_when_its_fan_allows():

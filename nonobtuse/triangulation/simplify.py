@@ -12,10 +12,10 @@ Which triangulation of the star: any one of its polygon's triangulations has
 the same number of triangles, so a search for a feasible one suffices: the
 classic O(d^3) dynamic programme over diagonals, where a triangle is allowed
 when it is counter-clockwise, nonobtuse (up to rounding of the corners,
-:func:`~.common.rounding_slack`), contains no other vertex of the star and
-crosses none of its edges.  Input vertices and point holes are never removed.
-Stars larger than :data:`MAX_STAR` are left alone.  Cost: O(N d^3) for N
-points of star size d.
+:func:`~.common.rounding_slack`, capped at :data:`SLACK_CAP`), contains no
+other vertex of the star and crosses none of its edges.  Input vertices and
+point holes are never removed.  Stars larger than :data:`MAX_STAR` are left
+alone.  Cost: O(N d^3) for N points of star size d.
 
 Points on P's boundary, whose star is a fan against the edge (its link is a
 path, not a cycle), are skipped by the sweep (see :func:`_solve_current`)
@@ -67,6 +67,14 @@ MAX_PAIR = 12
 #: rounds of pairs, each followed by single points, at most (a third gains little)
 PAIR_PASSES = 2
 SIMPLIFIED = "simplified"
+#: a new triangle's largest angle may exceed pi/2 by at most this much.  Stage
+#: 2's slack grows as |x| eps / (shortest edge): right for its constructions,
+#: whose right angles are right up to the rounding of their corners, but a
+#: triangle made here is a choice, not a construction, and a sliver with a
+#: 1e-7 edge next to 1e-3 ones would get 5e-8 rad; a point whose star needs
+#: one stays (the verifier then finds no simplified angle above 90 degrees +
+#: SLACK_CAP, up to the few ulps of computing the angle)
+SLACK_CAP = 1e-11
 
 #: entries of the per-star tables (d**3 a star) that one chunk of stars may hold
 _CHUNK = 1 << 20
@@ -75,9 +83,9 @@ _FEW = 32
 
 
 def _obtuse(ax, ay, bx, by, cx, cy):
-    """Whether triangle abc is obtuse beyond rounding: the test of :func:`~.common.good`.
+    """Whether triangle abc is obtuse beyond rounding (:func:`_slack`).
 
-    That is ``max_angle(t) > HALF_PI + rounding_slack(t)``, decided without the
+    That is ``max_angle(t) > HALF_PI + _slack(t)``, decided without the
     angles where that is safe: when the three dot products of
     :func:`~.common.angle_at` are positive no angle exceeds pi/2 (``atan2`` of
     a positive ``x`` is at most pi/2, and the slack is at least 1e-12); when
@@ -104,7 +112,12 @@ def _obtuse(ax, ay, bx, by, cx, cy):
         if size * size < 1e20 * shortest:
             return True
     t = ((ax, ay), (bx, by), (cx, cy))
-    return max_angle(t) > HALF_PI + rounding_slack(t)
+    return max_angle(t) > HALF_PI + _slack(t)
+
+
+def _slack(t):
+    """:func:`~.common.rounding_slack` capped at :data:`SLACK_CAP`."""
+    return min(rounding_slack(t), SLACK_CAP)
 
 
 def _triangulate_star(corners):
@@ -480,6 +493,7 @@ def _shapely(x, y, tri):
     corners = np.stack([v[s, t] for v in (ax, ay, bx, by, cx, cy)], axis=1)
     size = np.abs(corners).max(axis=1)
     slack = 1e-12 + 16 * 2.220446049250313e-16 * size / np.maximum(np.sqrt(shortest[s, t]), 1e-300)
+    slack = np.minimum(slack, SLACK_CAP)
     margin = 1e-13 * (1.0 + slack)
     bad = largest > HALF_PI + slack + margin
     ok[s[bad], t[bad]] = False
@@ -488,7 +502,7 @@ def _shapely(x, y, tri):
         near.tolist(), corners[near].tolist(), strict=True
     ):
         abc = ((pax, pay), (pbx, pby), (pcx, pcy))
-        ok[s[m], t[m]] = not max_angle(abc) > HALF_PI + rounding_slack(abc)
+        ok[s[m], t[m]] = not max_angle(abc) > HALF_PI + _slack(abc)
     return ok
 
 
