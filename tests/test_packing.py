@@ -318,3 +318,19 @@ def test_many_disks_in_one_round(name):
     area = sum(arc_polygon_area(q, disks) for q in pieces)
     area += sum(math.pi * d[2] ** 2 for _, d, _ in placed)
     assert area == pytest.approx(arc_polygon_area(sides, disks), rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["spiral", "comb", "grid_holes"])
+def test_many_disks_chunks_do_not_change_the_greedy(name, monkeypatch):
+    """_many_disks validates its candidates a chunk at a time and skips those already
+    blocked: the disks taken are those of validating all of them first."""
+    from nonobtuse.packing import subdivide
+
+    _, sides, arr = _big_polygon(name)
+    m = len(sides)
+    (whole,) = subdivide.find_split_disks(arr, [0, m], [False], [None], many=True)
+    monkeypatch.setattr(subdivide, "MANY_CHUNK", 7)
+    (chunked,) = subdivide.find_split_disks(arr, [0, m], [False], [None], many=True)
+    assert len(chunked) == len(whole) > 1
+    for (a, s), (b, t) in zip(chunked, whole, strict=True):
+        assert a == b and s.tolist() == t.tolist()

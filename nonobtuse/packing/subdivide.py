@@ -58,6 +58,8 @@ MANY_GAP = 4
 MANY_MARGIN = 0.05
 #: ... at most one per this many sides
 MANY_SHARE = 10
+#: ... validated this many at a time (see :func:`_many_disks`)
+MANY_CHUNK = 512
 
 
 def _rings(offsets):
@@ -414,17 +416,34 @@ def _side_boxes(arr: SideArrays):
     return lo, hi
 
 
-def _near_pairs(arr: SideArrays, a, z, disks, pad):
+def _inside_box(disks, lo, hi):
+    """Mask of the disks that lie in the box of all sides' boxes ``lo``, ``hi``.
+
+    A valid disk lies inside its polygon (on the region's side of each side it
+    touches, crossing none), so inside the polygon's bounding box; the margin
+    (a millionth of the box) covers the tangency tolerance.
+    """
+    lo, hi = lo.min(axis=0), hi.max(axis=0)
+    pad = 1e-6 * float((hi - lo).max())
+    x, r = disks[:, :2], disks[:, 2:]
+    return np.all((x - r >= lo - pad) & (x + r <= hi + pad), axis=1)
+
+
+def _side_tree(lo, hi):
+    """STRtree of side boxes ``lo``, ``hi`` (:func:`_side_boxes`), each a hair larger
+    to cover its own rounding."""
+    size = np.abs(lo).max(axis=1) + np.abs(hi).max(axis=1)
+    lo, hi = lo - 1e-12 * size[:, None], hi + 1e-12 * size[:, None]
+    return shapely.STRtree(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
+
+
+def _near_pairs(tree, a, disks, pad):
     """(disk, side row) pairs with the side within ``pad[i]`` beyond disk i's radius.
 
-    The sides are rows ``a:z``; a box query (shapely's STRtree) so that a big
-    polygon's disks are measured against the few sides near each, not all of them.
+    The sides are rows ``a:`` whose boxes ``tree`` holds (:func:`_side_tree`);
+    a box query so that a big polygon's disks are measured against the few
+    sides near each, not all of them.
     """
-    lo, hi = _side_boxes(arr.take(np.arange(a, z)))
-    size = np.abs(lo).max(axis=1) + np.abs(hi).max(axis=1)
-    # a margin on the boxes covers their own rounding
-    lo, hi = lo - 1e-12 * size[:, None], hi + 1e-12 * size[:, None]
-    tree = shapely.STRtree(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
     reach = disks[:, 2] + pad
     q = shapely.box(
         disks[:, 0] - reach, disks[:, 1] - reach, disks[:, 0] + reach, disks[:, 1] + reach
@@ -550,43 +569,81 @@ def _many_disks(arr: SideArrays, dist, offsets, q, found: _Found):
     m = z - a
     pool = found.take((found.pos < MAX_CANDIDATES) | (found.smallest >= MANY_GAP))
     disks, conv = _solve(arr, offsets, pool)
-    pool, disks = pool.take(conv), disks[conv]
+    lo, hi = _side_boxes(arr.take(np.arange(a, z)))
+    # Newton's far-off solutions (huge disks on nearly parallel sides) are not
+    # valid; dropped first, as their boxes would meet every side's in the query
+    keep = conv & _inside_box(disks, lo, hi)
+    pool, disks = pool.take(keep), disks[keep]
     if not len(pool):
         return None
-    slack = disks[:, 2] * TANGENT_TOL + 64 * EPS * np.abs(disks[:, :2]).sum(axis=1)
-    pc, pr = _near_pairs(arr, a, z, disks, 2 * slack)
-    first = np.full(len(pool), a)
-    ok, touched = _check_disks(arr, dist, first, a + pool.triple, disks, pc, pr)
-    pieces = [piece_sizes(t.tolist(), m) if ok[i] else [] for i, t in enumerate(touched)]
-    # the disk the polygon would get alone: the first valid one of its ranking
-    alone = np.nonzero(ok & (pool.pos < MAX_CANDIDATES))[0].tolist()
-    winner = next((i for i in alone if max(pieces[i]) < m), None)
-    if winner is None:
-        return None
-    fits = [i for i in np.nonzero(ok)[0].tolist() if i != winner and min(pieces[i]) >= MANY_GAP]
-    out = [(tuple(disks[winner].tolist()), touched[winner])]
-    if not fits:
-        return out
-    cand = np.array([winner] + fits)
-    # pairs of candidate disks closer than the margin (box query, then exact)
-    x, r = disks[cand, :2], disks[cand, 2] * (1 + MANY_MARGIN)
+    tree = _side_tree(lo, hi)
+    limit = max(1, m // MANY_SHARE)
+    # The candidates are taken greedily in rank order, each unless it comes
+    # close to one taken before; they are validated a chunk at a time, and
+    # only those not already blocked (many valid disks are near copies of one
+    # another: the big ones near a star's centre, each within reach of
+    # thousands of sides, are blocked by the first of them)
+    taken: list[int] = []
+    out: list[tuple] = []
+    grown = disks[:, 2] * (1 + MANY_MARGIN)
+    for start in range(0, len(pool), MANY_CHUNK):
+        idx = np.arange(start, min(start + MANY_CHUNK, len(pool)))
+        if taken:
+            # a fit's pieces are pieces of its triple's, or smaller
+            idx = idx[pool.smallest[idx] >= MANY_GAP]
+            idx = idx[~_close_to(disks, grown, idx, np.array(taken))]
+            if not len(idx):
+                continue
+        sub = disks[idx]
+        slack = sub[:, 2] * TANGENT_TOL + 64 * EPS * np.abs(sub[:, :2]).sum(axis=1)
+        pc, pr = _near_pairs(tree, a, sub, 2 * slack)
+        first = np.full(len(idx), a)
+        ok, touched = _check_disks(arr, dist, first, a + pool.triple[idx], sub, pc, pr)
+        # pairs of this chunk's disks closer than the margin
+        i, j = _close_pairs(disks[idx, :2], grown[idx])
+        cuts = np.searchsorted(i, np.arange(len(idx) + 1))
+        blocked = np.zeros(len(idx), bool)
+        for c in np.nonzero(ok)[0].tolist():
+            if blocked[c]:
+                continue
+            pieces = piece_sizes(touched[c].tolist(), m)
+            if not taken:
+                # the disk the polygon would get alone: the first valid one of its ranking
+                if pool.pos[idx[c]] >= MAX_CANDIDATES:
+                    return None
+                if max(pieces) >= m:
+                    continue
+            elif min(pieces) < MANY_GAP:
+                continue
+            taken.append(int(idx[c]))
+            out.append((tuple(sub[c].tolist()), touched[c]))
+            if len(out) > 1 and len(out) >= limit:
+                return out
+            blocked[j[cuts[c] : cuts[c + 1]]] = True
+    return out or None
+
+
+def _close_pairs(x, r):
+    """Pairs (i, j), i != j, of disks (x[i], r[i]) that overlap, sorted by i
+    (box query, then exact)."""
     boxes = shapely.box(x[:, 0] - r, x[:, 1] - r, x[:, 0] + r, x[:, 1] + r)
     i, j = shapely.STRtree(boxes).query(boxes, predicate="intersects")
     close = (i != j) & (np.hypot(*(x[i] - x[j]).T) < r[i] + r[j])
     i, j = i[close], j[close]
     order = np.argsort(i, kind="stable")
-    i, j = i[order], j[order]
-    cuts = np.searchsorted(i, np.arange(len(cand) + 1))
-    blocked = np.zeros(len(cand), bool)
-    limit = max(1, m // MANY_SHARE)
-    for c in range(len(cand)):
-        if blocked[c]:
-            continue
-        if c:
-            out.append((tuple(disks[cand[c]].tolist()), touched[cand[c]]))
-            if len(out) >= limit:
-                break
-        blocked[j[cuts[c] : cuts[c + 1]]] = True
+    return i[order], j[order]
+
+
+def _close_to(disks, grown, idx, taken):
+    """Mask of the disks ``idx`` that overlap one of the disks ``taken``, each grown to
+    radius ``grown``."""
+    x, r = disks[taken, :2], grown[taken]
+    tree = shapely.STRtree(shapely.box(x[:, 0] - r, x[:, 1] - r, x[:, 0] + r, x[:, 1] + r))
+    y, s = disks[idx, :2], grown[idx]
+    i, j = tree.query(shapely.box(y[:, 0] - s, y[:, 1] - s, y[:, 0] + s, y[:, 1] + s))
+    close = np.hypot(*(y[i] - x[j]).T) < s[i] + r[j]
+    out = np.zeros(len(idx), bool)
+    out[i[close]] = True
     return out
 
 
