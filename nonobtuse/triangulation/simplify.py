@@ -506,6 +506,19 @@ def _shapely(x, y, tri):
     return ok
 
 
+def _corner_index(tri_array, n):
+    """The corners of triangles ``tri_array`` by point: (by_point, first).
+
+    ``by_point[first[v]:first[v + 1]]`` are the flat corner indices (3 k + i)
+    at point v, ascending, so ``// 3`` gives its triangles in order.
+    """
+    flat = tri_array.ravel()
+    by_point = np.argsort(flat, kind="stable")
+    first = np.zeros(n + 1, dtype=np.intp)
+    np.cumsum(np.bincount(flat, minlength=n), out=first[1:])
+    return by_point, first
+
+
 def _in_degenerate(tri_array, n):
     """Which of the n points are a corner of a triangle with a repeated corner."""
     degenerate = (
@@ -597,10 +610,7 @@ def _sweep(points, triangles, kinds, protected, only=None):
     labels = list(kinds)
     alive = [True] * m
     # the stars of the mesh as given: triangle indices around each point, ascending
-    flat = tri_array.ravel()
-    by_point = np.argsort(flat, kind="stable")
-    first = np.zeros(n + 1, dtype=np.intp)
-    np.cumsum(np.bincount(flat, minlength=n), out=first[1:])
+    by_point, first = _corner_index(tri_array, n)
     around0 = (by_point // 3).tolist()
     bounds = first.tolist()
     px, py = xy[:, 0].tolist(), xy[:, 1].tolist()
@@ -834,10 +844,7 @@ def _pair_sweep(points, triangles, kinds, protected, dirty=None):
         candidate &= near
         rows = np.flatnonzero(candidate[tri_array].any(axis=1))
     sub = tri_array[rows]
-    flat = sub.ravel()
-    by_point = np.argsort(flat, kind="stable")
-    first = np.zeros(n + 1, dtype=np.intp)
-    np.cumsum(np.bincount(flat, minlength=n), out=first[1:])
+    by_point, first = _corner_index(sub, n)
     # the pairs that can go, with the corners of their new triangles
     found_pairs: list[tuple[int, int]] = []
     new_corners: list[tuple[int, ...]] = []
@@ -1066,18 +1073,10 @@ def _fan_answers(xy, tri_array, visit):
     n = len(xy)
     todo = np.zeros(n, bool)
     todo[visit] = True
-    degenerate = (
-        (tri_array[:, 0] == tri_array[:, 1])
-        | (tri_array[:, 1] == tri_array[:, 2])
-        | (tri_array[:, 2] == tri_array[:, 0])
-    )
-    todo[tri_array[degenerate].ravel()] = False
+    todo &= ~_in_degenerate(tri_array, n)
     rows = np.flatnonzero(todo[tri_array].any(axis=1))
     sub = tri_array[rows]
-    flat = sub.ravel()
-    by_point = np.argsort(flat, kind="stable")
-    first = np.zeros(n + 1, dtype=np.intp)
-    np.cumsum(np.bincount(flat, minlength=n), out=first[1:])
+    by_point, first = _corner_index(sub, n)
     counts = np.diff(first)
     answers: dict[int, tuple[int, ...] | None] = {}
     for d in range(2, MAX_STAR):
