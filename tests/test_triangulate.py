@@ -76,6 +76,36 @@ def test_multipolygon_is_merged():
     assert cert.valid and cert.ok()
 
 
+def test_multipolygon_passes_simplify_on():
+    from shapely.geometry import MultiPolygon, Polygon
+
+    mp = MultiPolygon(
+        [Polygon([(0, 0), (3, 0), (3, 1), (0, 1)]), Polygon([(4, 0), (7, 0), (5.5, 2)])]
+    )
+    plain = nonobtuse.triangulate(mp, simplify=False)
+    assert plain.assembled is None and plain.verify().ok(1e-10)
+    assert nonobtuse.triangulate(mp).n_triangles < plain.n_triangles
+
+
+def test_collector_threshold_restored(monkeypatch):
+    import gc
+
+    import nonobtuse.api
+
+    before = gc.get_threshold()
+    nonobtuse.triangulate([(0, 0), (2, 0), (2, 1), (0, 1)])
+    assert gc.get_threshold() == before
+
+    def fail(*args, **kwargs):
+        assert gc.get_threshold()[0] == nonobtuse.api.YOUNG_THRESHOLD
+        raise RuntimeError("stage 1 failed")
+
+    monkeypatch.setattr(nonobtuse.api, "pack", fail)
+    with pytest.raises(RuntimeError, match="stage 1 failed"):
+        nonobtuse.triangulate([(0, 0), (2, 0), (2, 1), (0, 1)])
+    assert gc.get_threshold() == before
+
+
 def test_deterministic():
     region = SHAPES["star_seed1"]()
     a, b = nonobtuse.triangulate(region), nonobtuse.triangulate(region)
