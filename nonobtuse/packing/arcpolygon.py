@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
 
 TWO_PI = 2.0 * math.pi
 
@@ -225,3 +226,9 @@ def arc_polygon_area(sides, disks):
                 + r * r * (a1 - a0)
             )
     return 0.5 * total
+
+
+def disk_boxes(centres, radii):
+    """The bounding squares of disks (centres (k, 2), radii (k,)), as shapely boxes."""
+    x, y = centres[:, 0], centres[:, 1]
+    return shapely.box(x - radii, y - radii, x + radii, y + radii)

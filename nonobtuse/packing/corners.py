@@ -35,6 +35,8 @@ from fractions import Fraction
 import numpy as np
 import shapely
 
+from .arcpolygon import disk_boxes
+
 #: fraction of the first-hit radius used for corner disks
 HIT_FRACTION = 0.5
 #: tangency points stay within this fraction of each incident edge
@@ -212,9 +214,7 @@ def shrink_overlaps(verts, fam: CornerFamilies, radii, touching=None, next_v=Non
     centres, rad, owner = corner_disks_arrays(verts, fam, radii)
     # boxes a little larger than the disks, so that touching disks are found
     grow = rad * (1 + 1e-6) + 1e-15 * np.abs(centres).max(axis=1)
-    boxes = shapely.box(
-        centres[:, 0] - grow, centres[:, 1] - grow, centres[:, 0] + grow, centres[:, 1] + grow
-    )
+    boxes = disk_boxes(centres, grow)
     tree = shapely.STRtree(boxes)
     i, j = tree.query(boxes, predicate="intersects")
     keep = (i < j) & (owner[i] != owner[j])
@@ -276,12 +276,7 @@ def point_hole_radii(points, edge_start, edge_end, disk_centres, disk_radii):
     pts = shapely.points(points)
     _, d_edge = tree.query_nearest(pts, return_distance=True, all_matches=False)
     to_boundary = np.asarray(d_edge, dtype=float)
-    boxes = shapely.box(
-        disk_centres[:, 0] - disk_radii,
-        disk_centres[:, 1] - disk_radii,
-        disk_centres[:, 0] + disk_radii,
-        disk_centres[:, 1] + disk_radii,
-    )
+    boxes = disk_boxes(disk_centres, disk_radii)
     dtree = shapely.STRtree(boxes)
     pi, di = dtree.query(pts, predicate="dwithin", distance=to_boundary)
     if len(pi):
@@ -494,16 +489,12 @@ def shared_corner_disks(verts, fam: CornerFamilies, radii, touching, next_v, pre
         )
         ok[pi] = False
     disk_c, disk_r, owner = corner_disks_arrays(verts, fam, radii)
-    boxes = shapely.box(
-        disk_c[:, 0] - disk_r, disk_c[:, 1] - disk_r, disk_c[:, 0] + disk_r, disk_c[:, 1] + disk_r
-    )
+    boxes = disk_boxes(disk_c, disk_r)
     dtree = shapely.STRtree(boxes)
     # candidates whose disks' boxes meet: a shared disk must keep off the
     # shared disks chosen before it
     grow = rr * (1 + slack)
-    cboxes = shapely.box(
-        centres[:, 0] - grow, centres[:, 1] - grow, centres[:, 0] + grow, centres[:, 1] + grow
-    )
+    cboxes = disk_boxes(centres, grow)
     qa, qb = shapely.STRtree(cboxes).query(cboxes, predicate="intersects")
     meets: dict[int, list[int]] = {}
     for x, y in zip(qa.tolist(), qb.tolist(), strict=True):

@@ -39,7 +39,7 @@ from scipy.spatial import Delaunay, cKDTree
 
 from ..errors import ConstructionError
 from ..geometry.constructions import apollonius_many
-from .arcpolygon import Side, SideArrays, SideDistances, cw_angle, split_side
+from .arcpolygon import Side, SideArrays, SideDistances, cw_angle, disk_boxes, split_side
 
 #: relative tolerance for a tangency (a disk touching a fourth side)
 TANGENT_TOL = 1e-9
@@ -445,9 +445,7 @@ def _near_pairs(tree, a, disks, pad):
     sides near each, not all of them.
     """
     reach = disks[:, 2] + pad
-    q = shapely.box(
-        disks[:, 0] - reach, disks[:, 1] - reach, disks[:, 0] + reach, disks[:, 1] + reach
-    )
+    q = disk_boxes(disks[:, :2], reach)
     pc, pr = tree.query(q, predicate="intersects")
     return pc, pr + a
 
@@ -626,7 +624,7 @@ def _many_disks(arr: SideArrays, dist, offsets, q, found: _Found):
 def _close_pairs(x, r):
     """Pairs (i, j), i != j, of disks (x[i], r[i]) that overlap, sorted by i
     (box query, then exact)."""
-    boxes = shapely.box(x[:, 0] - r, x[:, 1] - r, x[:, 0] + r, x[:, 1] + r)
+    boxes = disk_boxes(x, r)
     i, j = shapely.STRtree(boxes).query(boxes, predicate="intersects")
     close = (i != j) & (np.hypot(*(x[i] - x[j]).T) < r[i] + r[j])
     i, j = i[close], j[close]
@@ -638,9 +636,9 @@ def _close_to(disks, grown, idx, taken):
     """Mask of the disks ``idx`` that overlap one of the disks ``taken``, each grown to
     radius ``grown``."""
     x, r = disks[taken, :2], grown[taken]
-    tree = shapely.STRtree(shapely.box(x[:, 0] - r, x[:, 1] - r, x[:, 0] + r, x[:, 1] + r))
+    tree = shapely.STRtree(disk_boxes(x, r))
     y, s = disks[idx, :2], grown[idx]
-    i, j = tree.query(shapely.box(y[:, 0] - s, y[:, 1] - s, y[:, 0] + s, y[:, 1] + s))
+    i, j = tree.query(disk_boxes(y, s))
     close = np.hypot(*(y[i] - x[j]).T) < s[i] + r[j]
     out = np.zeros(len(idx), bool)
     out[i[close]] = True
