@@ -291,12 +291,16 @@ def test_no_simplified_sliver_beyond_the_slack_cap(monkeypatch):
     assert max_angle((a, b, c)) - HALF_PI == pytest.approx(1e-8, rel=1e-6)
     pts = [a, b, c, (-0.4, 0.4e-7)]
     tris = [(0, 1, 3), (1, 2, 3), (2, 0, 3)]
+    thin = nonobtuse.Region([a, b, c])
     points, triangles, _ = simplify(pts, tris, [True] * 3 + [False])
     assert len(points) == 4 and np.array_equal(triangles, tris)
+    assert nonobtuse.verify(thin, points, triangles).valid
     # with stage 2's slack the point would go
     monkeypatch.setattr(simp, "SLACK_CAP", np.inf)
     points, triangles, _ = simplify(pts, tris, [True] * 3 + [False])
     assert len(points) == 3 and len(triangles) == 1
+    cert = nonobtuse.verify(thin, points, triangles)
+    assert cert.valid and cert.max_angle - HALF_PI > 1e-11
 
 
 def test_point_on_the_boundary_goes_when_its_fan_allows():

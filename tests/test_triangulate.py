@@ -84,7 +84,9 @@ def test_multipolygon_passes_simplify_on():
     )
     plain = nonobtuse.triangulate(mp, simplify=False)
     assert plain.assembled is None and plain.verify().ok(1e-10)
-    assert nonobtuse.triangulate(mp).n_triangles < plain.n_triangles
+    simplified = nonobtuse.triangulate(mp)
+    assert simplified.verify().ok(1e-10)
+    assert simplified.n_triangles < plain.n_triangles
 
 
 def test_collector_threshold_restored(monkeypatch):
@@ -93,7 +95,7 @@ def test_collector_threshold_restored(monkeypatch):
     import nonobtuse.api
 
     before = gc.get_threshold()
-    nonobtuse.triangulate([(0, 0), (2, 0), (2, 1), (0, 1)])
+    assert nonobtuse.triangulate([(0, 0), (2, 0), (2, 1), (0, 1)]).verify().ok(1e-10)
     assert gc.get_threshold() == before
 
     def fail(*args, **kwargs):
