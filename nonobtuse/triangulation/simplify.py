@@ -80,6 +80,21 @@ SLACK_CAP = 1e-11
 _CHUNK = 1 << 20
 #: fewer stars of one size than this are solved one by one (numpy's fixed costs)
 _FEW = 32
+#: rows (stars, polygons) that one block of numpy work takes: its arrays stay
+#: in the processor's cache (the work on a million rows at once is 2-3 times
+#: slower, memory-bound)
+_BLOCK = 1 << 14
+
+
+def _by_blocks(fn, *arrays):
+    """``fn(*arrays)`` on blocks of :data:`_BLOCK` rows, joined; each row's result is its own."""
+    n = len(arrays[0])
+    if n <= _BLOCK:
+        return fn(*arrays)
+    parts = [fn(*(a[s : s + _BLOCK] for a in arrays)) for s in range(0, n, _BLOCK)]
+    if isinstance(parts[0], tuple):
+        return tuple(np.concatenate(p) for p in zip(*parts, strict=True))
+    return np.concatenate(parts)
 
 
 def _obtuse(ax, ay, bx, by, cx, cy):
@@ -140,7 +155,12 @@ def _triangulate_polygon(xs, ys):
     """:func:`_triangulate_star` of the polygon with corners ``(xs[i], ys[i])``.
 
     Corner lists of Python floats; the orientations are common.orient's
-    formula written out.  Cost: O(d) for most stars (the ear test), O(d^4)
+    formula written out.  Cheap necessary conditions first, each an exact
+    consequence of the programme's own test, so they only spare it the
+    polygons it would reject: two tips and two ears not side by side
+    (:func:`_apart`), and for every side of the polygon an apex that makes
+    it a counter-clockwise triangle that is not obtuse (each side is a side
+    of one triangle of any triangulation).  Cost: O(d) for most stars, O(d^4)
     at worst.
     """
     d = len(xs)
@@ -148,9 +168,29 @@ def _triangulate_polygon(xs, ys):
         tips = _tips(xs, ys)
         if not _apart(tips, d):
             return None
+    shapes: dict[tuple[int, int, int], bool] = {}
+
+    def shapely(i, k, j):
+        # counter-clockwise and not obtuse
+        key = (i, k, j)
+        good = shapes.get(key)
+        if good is None:
+            ax, ay, bx, by, cx, cy = xs[i], ys[i], xs[k], ys[k], xs[j], ys[j]
+            good = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) > 0 and not _obtuse(
+                ax, ay, bx, by, cx, cy
+            )
+            shapes[key] = good
+        return good
+
+    if d > 3:
+        ears = _gon(d).ears
+        if not _apart([e for e in tips if shapely(*ears[e])], d):
+            return None
+        for side in _gon(d).sides:
+            if not any(shapely(*t) for t in side):
+                return None
     nxt = [(q + 1) % d for q in range(d)]
     crossing: dict[tuple[int, int], bool] = {}
-    shapes: dict[tuple[int, int, int], bool] = {}
     memo: dict[tuple[int, int], list | None] = {}
 
     def crosses(x, y):
@@ -174,18 +214,6 @@ def _triangulate_polygon(xs, ys):
                         break
             crossing[key] = hit
         return hit
-
-    def shapely(i, k, j):
-        # counter-clockwise and not obtuse
-        key = (i, k, j)
-        good = shapes.get(key)
-        if good is None:
-            ax, ay, bx, by, cx, cy = xs[i], ys[i], xs[k], ys[k], xs[j], ys[j]
-            good = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) > 0 and not _obtuse(
-                ax, ay, bx, by, cx, cy
-            )
-            shapes[key] = good
-        return good
 
     def allowed(i, k, j):
         if not shapely(i, k, j):
@@ -220,10 +248,6 @@ def _triangulate_polygon(xs, ys):
                     break
         return memo[key]
 
-    if d > 3:
-        ears = _gon(d).ears
-        if not _apart([e for e in tips if shapely(*ears[e])], d):
-            return None
     return solve(0, d - 1)
 
 
@@ -265,17 +289,17 @@ class _Gon:
 
     ``tri`` (T, 3) lists the triangles ``i < k < j``; ``others`` (T, d - 3) the
     corners off each; ``ears[e]`` the corners of the ear at corner e, ascending,
-    and ``ear_rows`` its row in ``tri``; ``apart[e, f]`` whether corners e and f
-    are not side by side; ``steps`` per diagonal length the diagonals (i, j),
-    their apexes k and the rows of the triangles (i, k, j).
+    and ``ear_rows`` its row in ``tri``; ``steps`` per diagonal length the diagonals (i, j),
+    their apexes k and the rows of the triangles (i, k, j); ``sides`` per side
+    (e, e + 1) of the polygon its triangles with the other corners, each ascending.
     """
 
     tri: np.ndarray
     others: np.ndarray
     ears: list[tuple[int, int, int]]
     ear_rows: np.ndarray
-    apart: np.ndarray
     steps: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+    sides: list[list[tuple[int, ...]]]
 
 
 @cache
@@ -288,14 +312,16 @@ def _gon(d):
     row = np.zeros((d, d, d), dtype=np.intp)
     row[tri[:, 0], tri[:, 1], tri[:, 2]] = np.arange(len(tri))
     ears = [tuple(sorted(((e - 1) % d, e, (e + 1) % d))) for e in range(d)]
-    e = np.arange(d)
-    gap = (e[:, None] - e[None, :]) % d
     steps = []
     for length in range(2, d):
         i = np.arange(d - length)[:, None]
         k = i + np.arange(1, length)[None, :]
         steps.append((i[:, 0], k, i[:, 0] + length, row[i, k, i + length]))
-    return _Gon(tri, others, ears, row[tuple(np.array(ears).T)], (gap > 1) & (gap < d - 1), steps)
+    sides = [
+        [tuple(sorted((e, (e + 1) % d, k))) for k in range(d) if (k - e) % d > 1] for e in range(d)
+    ]
+    ear_rows = row[tuple(np.array(ears).T)]
+    return _Gon(tri, others, ears, ear_rows, steps, sides)
 
 
 def _solve_stars(corners):
@@ -310,10 +336,10 @@ def _solve_stars(corners):
 
     Most stars cannot go, so the cheap necessary conditions come first: two
     ears at corners not side by side that are counter-clockwise and not
-    obtuse (:func:`_apart`), then the programme run with these two tests only;
-    the corners inside triangles and the crossings, from a table of d**3
-    orientations a star, are looked at only for the stars that pass.  Chunks
-    of stars bound the memory.
+    obtuse (:func:`_apart`), then the programme run with these two tests only
+    (:func:`_feasible`); the corners inside triangles and the crossings, from
+    a table of d**3 orientations a star, are looked at only for the stars
+    that pass.  Chunks of stars bound the memory.
     """
     n_stars, d = corners.shape[0], corners.shape[1]
     chunk = max(1, _CHUNK // d**3)
@@ -328,17 +354,40 @@ def _solve_stars(corners):
     x, y = corners[:, :, 0], corners[:, :, 1]
     live = np.arange(n_stars)
     if d > 3:
-        good = _shapely(x, y, gon.tri[gon.ear_rows])
-        live = live[(good[:, :, None] & good[:, None, :] & gon.apart).any(axis=(1, 2))]
+        live = live[_two_apart(_shapely(x, y, gon.tri[gon.ear_rows]))]
     if len(live):
-        ok = _shapely(x[live], y[live], gon.tri)
-        feasible, _ = _programme(ok, d)
-        live, ok = live[feasible], ok[feasible]
+        live = live[_feasible(x[live], y[live])]
     if not len(live):
         return live, np.zeros((0, d - 2, 3), dtype=np.intp)
-    ok &= _clear_of_star(corners[live])
+    ok = _shapely(x[live], y[live], gon.tri) & _clear_of_star(corners[live])
     feasible, apex = _programme(ok, d)
     return live[feasible], _unfold(apex[feasible], d)
+
+
+def _feasible(x, y):
+    """(S,) whether the programme with the test :func:`_shapely` alone finds a triangulation.
+
+    Polygons x, y (S, d).  The programme by diagonals, shortest first, asks
+    for the test of the triangle (i, k, j) only where (i, k) and (k, j) are
+    feasible: of a polygon that has no triangulation (most) few triangles
+    are looked at.
+    """
+    n_stars, d = x.shape
+    gon = _gon(d)
+    size = np.maximum(np.abs(x).max(axis=1), np.abs(y).max(axis=1))
+    feasible = np.zeros((n_stars, d, d), dtype=bool)
+    idx = np.arange(d - 1)
+    feasible[:, idx, idx + 1] = True
+    for i, k, j, row in gon.steps:
+        cand = feasible[:, i[:, None], k] & feasible[:, k, j[:, None]]
+        s, a, b = np.nonzero(cand)
+        if len(s):
+            t = gon.tri[row[a, b]]
+            ti, tk, tj = t[:, 0], t[:, 1], t[:, 2]
+            good = _shapely_of(x[s, ti], y[s, ti], x[s, tk], y[s, tk], x[s, tj], y[s, tj], size[s])
+            cand[s[~good], a[~good], b[~good]] = False
+        feasible[:, i, j] = cand.any(axis=2)
+    return feasible[:, 0, d - 1]
 
 
 def _programme(allowed, d):
@@ -411,6 +460,10 @@ def _walk(apex, i, j):
 
 def _two_tips(corners):
     """(S,) whether polygons (S, d, 2) have two :func:`_tips` not side by side, with numpy."""
+    return _by_blocks(_two_tips_block, corners)
+
+
+def _two_tips_block(corners):
     x, y = corners[:, :, 0], corners[:, :, 1]
     ux, uy = np.roll(x, 1, axis=1) - x, np.roll(y, 1, axis=1) - y  # to the previous corner
     vx, vy = np.roll(x, -1, axis=1) - x, np.roll(y, -1, axis=1) - y  # to the next
@@ -418,8 +471,18 @@ def _two_tips(corners):
     blunt = (-(ux * vx + uy * vy) > 2e-3 * np.abs(ux * vy - uy * vx)) & (
         size * size < 1e20 * np.minimum(ux * ux + uy * uy, vx * vx + vy * vy)
     )
-    tips = ~blunt
-    return (tips[:, :, None] & tips[:, None, :] & _gon(corners.shape[1]).apart).any(axis=(1, 2))
+    return _two_apart(~blunt)
+
+
+def _two_apart(marked):
+    """(S,) whether rows (S, d) of a d-gon's corners, d > 3, mark two not side by side.
+
+    :func:`_apart` with numpy: three marks, or two at least two sides apart.
+    """
+    d = marked.shape[1]
+    count = marked.sum(axis=1)
+    gap = d - 1 - marked[:, ::-1].argmax(axis=1) - marked.argmax(axis=1)  # last one - first one
+    return (count > 2) | ((count == 2) & (gap != 1) & (gap != d - 1))
 
 
 def _clear_of_star(corners):
@@ -460,17 +523,27 @@ def _shapely(x, y, tri):
     """(L, T) whether triangles ``tri`` (T, 3) of polygons x, y (L, d) are CCW and not obtuse.
 
     The test ``shapely`` of :func:`_triangulate_polygon`: common.orient
-    positive, and not :func:`_obtuse`.  The dot products and crosses are those
-    of :func:`~.common.angle_at` bit for bit (``c - a`` is exactly
-    ``-(a - c)``), so the clear cases are decided alike (the polygon's largest
-    coordinate bounds the triangle's).  Of the others (near-right triangles)
-    numpy's ``arctan2`` and square roots, which may differ from ``math``'s in
-    the last bits, settle those whose largest angle is far (1e-13 and more,
-    against errors near 1e-15) from the threshold; the rest go to
-    :func:`~.common.max_angle` and :func:`~.common.rounding_slack`.
+    positive, and not :func:`_obtuse` (:func:`_shapely_of`).
     """
     i, k, j = tri[:, 0], tri[:, 1], tri[:, 2]
-    ax, ay, bx, by, cx, cy = x[:, i], y[:, i], x[:, k], y[:, k], x[:, j], y[:, j]
+    size = np.maximum(np.abs(x).max(axis=1), np.abs(y).max(axis=1))[:, None]
+    return _shapely_of(x[:, i], y[:, i], x[:, k], y[:, k], x[:, j], y[:, j], size)
+
+
+def _shapely_of(ax, ay, bx, by, cx, cy, size):
+    """Whether the triangles abc (arrays of a shape) are CCW and not obtuse, with numpy.
+
+    ``size`` is the largest coordinate of each triangle's polygon.  The dot
+    products and crosses are those of :func:`~.common.angle_at` bit for bit
+    (``c - a`` is exactly ``-(a - c)``), so the clear cases are decided alike
+    (the polygon's largest coordinate bounds the triangle's).  Of the others
+    (near-right triangles) numpy's ``arctan2`` and square roots, which may
+    differ from ``math``'s in the last bits, settle those whose largest angle
+    is far (1e-13 and more, against errors near 1e-15) from the threshold;
+    the rest go to :func:`~.common.max_angle` and
+    :func:`~.common.rounding_slack`.  Each triangle's answer is its own, so
+    any selection of triangles gets the same answers.
+    """
     abx, aby, bcx, bcy, cax, cay = bx - ax, by - ay, cx - bx, cy - by, ax - cx, ay - cy
     ok = abx * (cy - ay) - aby * (cx - ax) > 0
     # minus the dot products at a, b and c, and the crosses there up to sign
@@ -478,7 +551,6 @@ def _shapely(x, y, tri):
     cross = [np.abs(cax * aby - cay * abx), np.abs(abx * bcy - aby * bcx)]
     cross.append(np.abs(bcx * cay - bcy * cax))
     rest = ok & ~((minus[0] < 0) & (minus[1] < 0) & (minus[2] < 0))
-    size = np.maximum(np.abs(x).max(axis=1), np.abs(y).max(axis=1))[:, None]
     shortest = np.minimum(
         np.minimum(abx * abx + aby * aby, bcx * bcx + bcy * bcy), cax * cax + cay * cay
     )
@@ -486,23 +558,23 @@ def _shapely(x, y, tri):
         (minus[0] > 2e-3 * cross[0]) | (minus[1] > 2e-3 * cross[1]) | (minus[2] > 2e-3 * cross[2])
     ) & (size * size < 1e20 * shortest)
     ok &= ~(rest & blunt)
-    s, t = np.nonzero(rest & ~blunt)
-    if not len(s):
+    at = np.nonzero(rest & ~blunt)
+    if not len(at[0]):
         return ok
-    largest = np.max([np.arctan2(c[s, t], -m[s, t]) for m, c in zip(minus, cross, strict=True)], 0)
-    corners = np.stack([v[s, t] for v in (ax, ay, bx, by, cx, cy)], axis=1)
+    largest = np.max([np.arctan2(c[at], -m[at]) for m, c in zip(minus, cross, strict=True)], 0)
+    corners = np.stack([v[at] for v in (ax, ay, bx, by, cx, cy)], axis=1)
     size = np.abs(corners).max(axis=1)
-    slack = 1e-12 + 16 * 2.220446049250313e-16 * size / np.maximum(np.sqrt(shortest[s, t]), 1e-300)
+    slack = 1e-12 + 16 * 2.220446049250313e-16 * size / np.maximum(np.sqrt(shortest[at]), 1e-300)
     slack = np.minimum(slack, SLACK_CAP)
     margin = 1e-13 * (1.0 + slack)
     bad = largest > HALF_PI + slack + margin
-    ok[s[bad], t[bad]] = False
+    ok[tuple(a[bad] for a in at)] = False
     near = np.flatnonzero(~bad & ~(largest < HALF_PI + slack - margin))
     for m, (pax, pay, pbx, pby, pcx, pcy) in zip(
         near.tolist(), corners[near].tolist(), strict=True
     ):
         abc = ((pax, pay), (pbx, pby), (pcx, pcy))
-        ok[s[m], t[m]] = not max_angle(abc) > HALF_PI + _slack(abc)
+        ok[tuple(a[m] for a in at)] = not max_angle(abc) > HALF_PI + _slack(abc)
     return ok
 
 
@@ -542,6 +614,9 @@ def simplify(points, triangles, kinds, protected, *, passes=2, pairs=True):
     sweep again, up to :data:`PAIR_PASSES` times or until the pairs find
     nothing.  ``pairs=False`` gives the meshes of the single points alone.
 
+    The passes share one :class:`_Mesh` (arrays, compacted only where the
+    sweep needs the plain numbering), so a pass costs what it visits.
+
     Parameters
     ----------
     points : (N, 2) array; triangles : (M, 3) CCW; kinds : (M,) labels.
@@ -553,161 +628,684 @@ def simplify(points, triangles, kinds, protected, *, passes=2, pairs=True):
         The simplified mesh; kept points keep their order (so input vertices
         stay first), new triangles are labelled :data:`SIMPLIFIED`.
     """
-    mesh = [points, triangles, kinds, np.asarray(protected, bool)]
+    mesh = _Mesh(points, triangles, kinds, protected)
     # per kind of pass, the points whose stars have changed since its last
     # pass began: the others it would find as it left them
-    fresh = {name: np.ones(len(points), bool) for name in ("sweep", "boundary", "pairs")}
+    fresh = {name: np.ones(mesh.n, bool) for name in ("sweep", "boundary", "pairs")}
 
     def run(name, sweep, restrict=True):
         # one pass of ``sweep``; the number of triangles it removed
-        pts, tris, labels, kept_fixed = mesh
-        only = fresh[name] if restrict else None
-        pts, new, labels, keep, touched = sweep(pts, tris, labels, kept_fixed, only)
-        mesh[:] = pts, new, labels, kept_fixed[keep]
+        before = mesh.n_alive
+        touched = sweep(mesh, fresh[name] if restrict else None)
         for key, mask in fresh.items():
-            fresh[key] = mask[keep] | touched
+            fresh[key] = mask | touched
         fresh[name] = touched
-        return len(tris) - len(new)
+        return before - mesh.n_alive
 
     for _ in range(passes):
-        if not run("sweep", _sweep, restrict=False):
+        if not run("sweep", _sweep_pass, restrict=False):
             break
     # then the points on P's boundary, and once more inside (their
     # neighbours' stars have changed)
-    if run("boundary", _boundary_sweep, restrict=False):
-        run("sweep", _sweep, restrict=False)
+    if run("boundary", _boundary_pass, restrict=False):
+        run("sweep", _sweep_pass, restrict=False)
     for _ in range(PAIR_PASSES if pairs else 0):
         # pairs until none goes (each round tries the pairs with a changed
         # star), then the points their new triangles free, one by one
         gone = 0
-        while removed := run("pairs", _pair_sweep):
+        while removed := run("pairs", _pair_pass):
             gone += removed
         if not gone:
             break
-        run("boundary", _boundary_sweep)
-        run("sweep", _sweep)
-    return tuple(mesh[:3])
+        run("boundary", _boundary_pass)
+        run("sweep", _sweep_pass)
+    return mesh.compacted()[:3]
+
+
+# --------------------------------------------------------------------------
+# The mesh between passes
+# --------------------------------------------------------------------------
+
+
+class _Mesh:
+    """The mesh that the passes of :func:`simplify` share, in numpy arrays.
+
+    Triangles are rows of ``tri`` (rows from ``size`` on are room to grow):
+    a pass marks the ones it replaces dead in ``alive`` and appends the new
+    ones, labelled by integer codes (``codes``, ``names``).  Points keep
+    their indices to the end and triangles their order, so dropping the dead
+    rows gives the numbering of a mesh compacted after every pass.  Only the
+    sweep depends on that numbering (its sets of triangle indices, built the
+    plain sweep's way, pick where a star's link starts), so the mesh is
+    compacted before a sweep and at the end, and the other passes cost what
+    they visit, not the size of the mesh.
+
+    A point's triangles are found through the corner index
+    (:func:`_corner_index`) of the rows below ``base``, built when the mesh
+    is compacted, and the one of the rows appended since, built when asked
+    for after an append; dead rows are filtered out.  The mesh also keeps
+    which points are on a boundary edge (computed once, then for the points
+    whose stars change) and what the sweeps found about the stars that
+    stay as they are (:class:`_Verdicts`).
+    """
+
+    def __init__(self, points, triangles, kinds, protected):
+        self.xy = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+        self.n = len(self.xy)
+        self.fixed = np.array(protected, dtype=bool).reshape(self.n)
+        self.tri = np.asarray(triangles).astype(np.int64).reshape(-1, 3)
+        self.size = len(self.tri)
+        self.alive = np.ones(self.size, dtype=bool)
+        self.n_alive = self.size
+        self.codes, self.names = _kind_codes(kinds, self.size)
+        self.simplified = self.names.index(SIMPLIFIED)
+        self.base = self.size
+        self.by_point, self.first = _corner_index(self.tri, self.n)
+        self._recent: tuple[int, np.ndarray, np.ndarray] | None = None
+        self.verdicts = _Verdicts(self.n)
+        self._boundary: np.ndarray | None = None
+        self._stale = np.zeros(0, dtype=bool)  # whose boundary flag is out of date
+        # the coordinates and protection as Python lists, for the passes'
+        # scalar code (the points never change)
+        self.px, self.py = self.xy[:, 0].tolist(), self.xy[:, 1].tolist()
+        self.fixed_list = self.fixed.tolist()
+
+    def compact(self):
+        """Drop the dead rows (the others keep their order) and index the corners anew.
+
+        (A sort of the corners by point: they come nearly sorted, which the
+        stable sort's runs make cheaper than merging the two indexes.)
+        """
+        if self.base == self.size and self.n_alive == self.size:
+            return
+        keep = np.flatnonzero(self.alive[: self.size])
+        self.tri, self.codes = self.tri[keep], self.codes[keep]
+        self.size = self.base = self.n_alive = len(keep)
+        self.alive = np.ones(self.size, dtype=bool)
+        self.by_point, self.first = _corner_index(self.tri, self.n)
+        self._recent = None
+
+    def replace(self, killed, added, removed):
+        """End a pass: kill the rows ``killed``, append ``added`` (corners, three by three).
+
+        ``killed`` may hold rows appended now (numbered from ``size`` on, in
+        order), ``removed`` are the points that have lost all their
+        triangles.  Returns the touched points (N,): the corners of the new
+        triangles that stay, the points whose stars have changed.
+        """
+        start, count = self.size, len(added) // 3
+        if start + count > len(self.tri):
+            room = max(start + count, len(self.tri) + len(self.tri) // 2)
+            self.tri = np.resize(self.tri, (room, 3))
+            self.alive = np.resize(self.alive, room)
+            self.codes = np.resize(self.codes, room)
+        self.tri[start : start + count] = np.array(added, dtype=np.int64).reshape(-1, 3)
+        self.alive[start : start + count] = True
+        self.codes[start : start + count] = self.simplified
+        self.size += count
+        killed = _distinct(np.asarray(killed, dtype=np.intp))
+        self.n_alive += count - int(self.alive[killed].sum())
+        self.alive[killed] = False
+        rows = start + np.flatnonzero(self.alive[start : self.size])
+        touched = np.zeros(self.n, dtype=bool)
+        touched[self.tri[rows].ravel()] = True
+        self.verdicts.forget(touched)
+        if self._boundary is not None:
+            self._boundary[np.asarray(removed, dtype=np.intp)] = False
+            self._stale |= touched
+        return touched
+
+    def _recent_index(self):
+        # the corner index of the rows appended since the last compaction
+        if self._recent is None or self._recent[0] != self.size:
+            by_point, first = _corner_index(self.tri[self.base : self.size], self.n)
+            self._recent = (self.size, by_point, first)
+        return self._recent[1], self._recent[2]
+
+    def stars(self, points):
+        """The alive triangles around ``points`` (ascending): (owner, row) pairs by owner, row.
+
+        A triangle with a repeated corner is listed twice there, as in
+        :func:`_corner_index`.
+        """
+        parts = [(self.by_point, self.first, 0)]
+        if self.size > self.base:
+            parts.append((*self._recent_index(), self.base))
+        owners, rows = [], []
+        for by_point, first, offset in parts:
+            lo = first[points]
+            count = first[points + 1] - lo
+            ends = np.cumsum(count)
+            slots = np.arange(ends[-1] if len(ends) else 0) + np.repeat(lo - ends + count, count)
+            rows.append(by_point[slots] // 3 + offset)
+            owners.append(np.repeat(points, count))
+        owner, row = np.concatenate(owners), np.concatenate(rows)
+        if len(parts) > 1:
+            # the appended rows come after the others of the same owner
+            order = np.argsort(owner, kind="stable")
+            owner, row = owner[order], row[order]
+        keep = self.alive[row]
+        return owner[keep], row[keep]
+
+    def star_of(self, u):
+        """The alive triangles around point ``u``, ascending, and their corners (two lists)."""
+        ks = self.by_point[self.first[u] : self.first[u + 1]] // 3
+        if self.size > self.base:
+            by_point, first = self._recent_index()
+            ks = np.concatenate([ks, by_point[first[u] : first[u + 1]] // 3 + self.base])
+        if self.n_alive < self.size:
+            ks = ks[self.alive[ks]]
+        return ks.tolist(), self.tri[ks].tolist()
+
+    def boundary(self):
+        """(N,) whether each point not protected is an end of a boundary edge.
+
+        :func:`_on_boundary` of the stars of the points whose stars have
+        changed since last asked (all, the first time; an edge's reverse is
+        in a triangle at its ends), but those known to be inside
+        (:class:`_Verdicts`).
+        """
+        if self._boundary is None:
+            self._boundary = np.zeros(self.n, dtype=bool)
+            self._stale = np.ones(self.n, dtype=bool)
+        if self._stale.any():
+            unknown = self._stale & ~self.fixed & ~self.verdicts.inside
+            self._boundary[self._stale & ~unknown] = False
+            changed = np.flatnonzero(unknown)
+            rows = _distinct(self.stars(changed)[1])
+            self._boundary[changed] = _on_boundary(self.tri[rows], self.n)[changed]
+            self._stale[:] = False
+        return self._boundary
+
+    def compacted(self):
+        """(points, triangles, kinds, kept-points mask): the mesh without its unused points.
+
+        The points that no triangle uses and that are not protected go; the
+        others keep their order, and the triangles theirs.
+        """
+        self.compact()
+        tri = self.tri[: self.size]
+        used = np.zeros(self.n, dtype=bool)
+        used[tri.ravel()] = True
+        used |= self.fixed
+        index = np.cumsum(used) - 1
+        labels = np.empty(len(self.names), dtype=object)
+        labels[:] = self.names
+        return self.xy[used], index[tri].astype(np.int64), labels[self.codes[: self.size]], used
+
+
+class _Verdicts:
+    """What the sweeps found about stars that stay as they are, so that a sweep skips them.
+
+    ``hopeless[v]``: v's star has no answer, from whichever corner its link
+    starts: its link is no cycle, or it lacks two tips not side by side
+    (:func:`_two_tips` sees the corners alike from any start).
+    ``tried[v]``: the corner at which the link started when the star was
+    found to have no answer (-1: none such); the same polygon from the same
+    corner has none again.  ``inside[v]``: v's link is a cycle through
+    distinct corners, so each edge at v has a triangle on either side and v
+    is on no boundary edge.  All hold until v's star changes (:meth:`forget`).
+    """
+
+    def __init__(self, n):
+        self.hopeless = np.zeros(n, dtype=bool)
+        self.tried = np.full(n, -1, dtype=np.int64)
+        self.inside = np.zeros(n, dtype=bool)
+
+    def forget(self, changed):
+        """Forget the verdicts on the stars of the points ``changed`` (a mask or indices)."""
+        self.hopeless[changed] = False
+        self.tried[changed] = -1
+        self.inside[changed] = False
+
+
+def _kind_codes(kinds, m):
+    """Integer codes (m,) of the labels ``kinds``, and the labels by code.
+
+    Equal labels get one code (and the first of them stands for all); the
+    last label is :data:`SIMPLIFIED`, added unless there.  The labels come in
+    runs (one construction makes many triangles in a row), so only the first
+    of each run is looked up.
+    """
+    names: list = []
+    index: dict = {}
+    codes = np.zeros(m, dtype=np.int32)
+    if m:
+        seq = kinds if hasattr(kinds, "__getitem__") else list(kinds)
+        labels = np.empty(m, dtype=object)
+        labels[:] = list(seq)
+        starts = np.flatnonzero(np.concatenate([[True], labels[1:] != labels[:-1]]))
+        heads = []
+        for i in starts.tolist():
+            label = seq[i]
+            code = index.get(label)
+            if code is None:
+                code = index[label] = len(names)
+                names.append(label)
+            heads.append(code)
+        codes = np.repeat(np.array(heads, dtype=np.int32), np.diff(np.append(starts, m)))
+    if SIMPLIFIED not in index:
+        names.append(SIMPLIFIED)
+    return codes, names
+
+
+def _distinct(a):
+    """The distinct values of the integer array ``a``, ascending."""
+    a = np.sort(a)
+    return a[np.concatenate([[True], a[1:] != a[:-1]])] if len(a) else a
+
+
+class _Stars:
+    """Python lists of the triangles around points of a :class:`_Mesh`, as it stands.
+
+    ``star(u)`` lists the alive triangles around u, ascending (one with a
+    repeated corner twice, as :func:`_corner_index` does), and ``corners[k]``
+    holds the corners of triangle k; both are read from the mesh's arrays
+    when first asked for, or for many points at once by :meth:`fetch` (numpy's
+    costs a call dwarf those of a star).  A pass adds its new triangles to
+    ``corners``.
+    """
+
+    def __init__(self, mesh):
+        self.mesh = mesh
+        self.lists: dict[int, list[int]] = {}
+        self.corners: dict[int, list[int] | tuple[int, ...]] = {}
+
+    def fetch(self, points):
+        """Read the stars of ``points`` (ascending, distinct) at once."""
+        owner, row = self.mesh.stars(points)
+        rows = row.tolist()
+        start = 0
+        ends = np.searchsorted(owner, points, side="right").tolist()
+        for p, end in zip(points.tolist(), ends, strict=True):
+            self.lists[p] = rows[start:end]
+            start = end
+        ks = _distinct(row)
+        abc = self.mesh.tri[ks]
+        columns = abc[:, 0].tolist(), abc[:, 1].tolist(), abc[:, 2].tolist()
+        self.corners.update(zip(ks.tolist(), zip(*columns, strict=True), strict=True))
+        return owner, row
+
+    def star(self, u):
+        """The triangles around ``u``, ascending (a list)."""
+        star = self.lists.get(u)
+        if star is None:
+            star, rows = self.mesh.star_of(u)
+            self.corners.update(zip(star, rows, strict=True))
+            self.lists[u] = star
+        return star
+
+
+_MISSING = object()
+
+
+class _Expected:
+    """Answers of :func:`_triangulate_polygon` found ahead, in batches, for polygons a pass expects.
+
+    The sweeps solve a star that a removal has touched when they reach it,
+    one at a time; most of those stars can be foreseen (:func:`_stars_after`)
+    and are solved here at once, with :func:`_solve_stars`, which answers as
+    the programme does.  A polygon is a tuple of point indices.  A star's
+    link is kept from its smallest corner, with the answer from every corner
+    (where it starts depends on the numbers of triangles still to be made),
+    or None when it has two tips nowhere (:func:`_two_tips`, which sees the
+    corners alike from any start); a fan's link is a path, kept as it is.
+    The answers stay numpy arrays until asked for.  A polygon asked for that
+    was not foreseen is ``_MISSING``.
+
+    ``at`` holds the foreseen star of each point (its polygon as a list, its
+    answer, the number of removals foreseen to touch it) and ``removed`` the
+    removals foreseen: a pass that sees a point touched by just those finds
+    its star as foreseen, and its answer here without reading its link.
+    """
+
+    def __init__(self, removed=()):
+        # cycle -> None, or (answer rows (S, d) by start, triangles (F, d - 2, 3), s)
+        self.cycles: dict[tuple[int, ...], tuple | None] = {}
+        # path -> None, or (triangles (F, d - 2, 3), f)
+        self.paths: dict[tuple[int, ...], tuple | None] = {}
+        self.at: dict[int, tuple] = {}
+        self.removed = set(removed)
+
+    def cycle(self, order):
+        """The answer for the polygon ``order`` (a list), a star's link, or ``_MISSING``."""
+        d = len(order)
+        low = order.index(min(order))
+        entry = self.cycles.get(tuple(order[low:] + order[:low]), _MISSING)
+        if entry is None or entry is _MISSING:
+            return entry
+        rows, triangles, s = entry
+        f = rows[s, (d - low) % d]
+        return None if f < 0 else triangles[f].tolist()
+
+    def path(self, order):
+        """The answer for the polygon ``order`` (a list), a fan's link, or ``_MISSING``."""
+        entry = self.paths.get(tuple(order), _MISSING)
+        if entry is None or entry is _MISSING:
+            return entry
+        triangles, f = entry
+        return triangles[f].tolist()
+
+    def star_at(self, foreseen, v, star, corners):
+        """:func:`_solve_current` of v's star, the set ``star``, as ``foreseen`` (``at[v]``).
+
+        The link is the foreseen cycle; it starts at the edge of the triangle
+        that the set yields first.
+        """
+        cycle, entry = foreseen[0], foreseen[1]
+        if entry is None:
+            return None
+        a, b, c = corners[next(iter(star))]
+        r = cycle.index(b if a == v else c if b == v else a)
+        rows, triangles, s = entry
+        f = rows[s, r]
+        if f < 0:
+            return None
+        d = len(cycle)
+        return tuple(cycle[(r + q) % d] for t in triangles[f].tolist() for q in t)
+
+    def fan_at(self, foreseen):
+        """:func:`_solve_fan` of a fan as ``foreseen`` (``at[v]``)."""
+        path, entry = foreseen[0], foreseen[1]
+        if entry is None:
+            return None
+        triangles, f = entry
+        return tuple(path[q] for t in triangles[f].tolist() for q in t)
+
+    def none_at(self, points, counts):
+        """Foresee no answer for the stars of ``points``, touched by ``counts`` removals."""
+        for p, count in zip(points.tolist(), counts.tolist(), strict=True):
+            self.at[p] = (None, None, count)
+
+    def add_cycles(self, xy, cycles, points, counts):
+        """Solve the links ``cycles`` (S, d) of the stars of ``points`` from each of their corners.
+
+        ``counts`` (S,): the removals foreseen to touch each point.
+        """
+        d = cycles.shape[1]
+        # from the smallest corner, so that each is kept once
+        low = cycles.argmin(axis=1)
+        cycles = np.take_along_axis(cycles, (low[:, None] + np.arange(d)) % d, axis=1)
+        entries: list[tuple | None] = [None] * len(cycles)
+        live = np.ones(len(cycles), dtype=bool)
+        if d > 3:
+            live = _by_blocks(lambda c: _two_tips_block(xy[c]), cycles)
+        alive = cycles[live]
+        starts = alive[:, (np.arange(d)[:, None] + np.arange(d)[None, :]) % d]
+        found, triangles = _solve_stars(xy[starts.reshape(-1, d)])
+        rows = np.full(len(alive) * d, -1, dtype=np.intp)
+        rows[found] = np.arange(len(found))
+        rows = rows.reshape(-1, d)
+        some = (rows >= 0).any(axis=1).tolist()
+        for s, (i, hit) in enumerate(zip(np.flatnonzero(live).tolist(), some, strict=True)):
+            if hit:
+                entries[i] = (rows, triangles, s)
+        lists = cycles.tolist()
+        for key, entry in zip(map(tuple, lists), entries, strict=True):
+            self.cycles[key] = entry
+        for p, key, entry, count in zip(
+            points.tolist(), lists, entries, counts.tolist(), strict=True
+        ):
+            self.at[p] = (key, entry, count)
+
+    def add_paths(self, xy, paths, points, counts):
+        """Solve the links ``paths`` (S, d) of the fans of ``points``, as :meth:`add_cycles`.
+
+        The answer is None where :func:`_solve_fan`'s check that the point lies
+        between the ends of its path fails.
+        """
+        a, b, w = xy[paths[:, 0]], xy[paths[:, -1]], xy[points]
+        abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+        wx, wy = w[:, 0] - a[:, 0], w[:, 1] - a[:, 1]
+        span = abx * abx + aby * aby
+        along = abx * wx + aby * wy
+        sane = ~(np.abs(abx * wy - aby * wx) > 1e-12 * span) & (0 < along) & (along < span)
+        keys = list(map(tuple, paths.tolist()))
+        self.paths.update(dict.fromkeys(keys))
+        found, triangles = _solve_stars(xy[paths])
+        for f, s in enumerate(found.tolist()):
+            self.paths[keys[s]] = (triangles, f)
+        for p, key, ok, count in zip(
+            points.tolist(), keys, sane.tolist(), counts.tolist(), strict=True
+        ):
+            self.at[p] = (list(key), self.paths[key] if ok else None, count)
+
+
+def _stars_after(mesh, removed, news, reach):
+    """The stars that the removals of the points ``removed`` leave to the points they touch.
+
+    Removal i replaces the star of ``removed[i]`` by the triangles ``news[i]``
+    (corners, three by three) and touches the corners u of those that are
+    greater than it and ``reach`` (N,): for each of those, its triangles in
+    the mesh as it stands but the ones at a removed point smaller than u,
+    and the new ones at u.  Returns, per number d of triangles, the points
+    (S,), the edges x -> y (S, d) opposite them (their links, in no
+    particular order) and how many removals touch each (S,).
+    """
+    counts = [len(t) // 3 for t in news]
+    made = np.fromiter(itertools.chain.from_iterable(news), dtype=np.int64)
+    made = made.reshape(-1, 3)
+    maker = np.repeat(np.asarray(removed, dtype=np.int64), counts)
+    gone = np.zeros(mesh.n, dtype=bool)
+    gone[removed] = True
+    # the new triangles at the points they touch
+    at = made.ravel()
+    place = np.tile(np.arange(3), len(made))
+    by = np.repeat(maker, 3)
+    pick = (at > by) & reach[at]
+    nu, nt, nplace = at[pick], np.repeat(np.arange(len(made)), 3)[pick], place[pick]
+    nx, ny = made[nt, (nplace + 1) % 3], made[nt, (nplace + 2) % 3]
+    if not len(nu):
+        return []
+    # the removals that touch each point
+    touches = _distinct(nu * mesh.n + by[pick]) // mesh.n
+    ends = np.flatnonzero(np.append(touches[1:] != touches[:-1], True))
+    toucher_counts = np.diff(np.concatenate([[-1], ends]))
+    touched = touches[ends]
+    # and their triangles that stay
+    ou, rows = mesh.stars(touched)
+    corners = mesh.tri[rows]
+    oplace = (corners == ou[:, None]).argmax(axis=1)
+    r = np.arange(len(rows))
+    ox, oy = corners[r, (oplace + 1) % 3], corners[r, (oplace + 2) % 3]
+    stay = ~((gone[ox] & (ox < ou)) | (gone[oy] & (oy < ou)))
+    u = np.concatenate([ou[stay], nu])
+    x = np.concatenate([ox[stay], nx])
+    y = np.concatenate([oy[stay], ny])
+    by = np.argsort(u, kind="stable")
+    u, x, y = u[by], x[by], y[by]
+    firsts = np.flatnonzero(np.concatenate([[True], u[1:] != u[:-1]]))
+    sizes = np.diff(np.append(firsts, len(u)))
+    groups = []
+    for d in range(1, sizes.max() + 1):
+        sel = firsts[sizes == d]
+        if len(sel):
+            slots = sel[:, None] + np.arange(d)[None, :]
+            points = u[sel]
+            count = toucher_counts[np.searchsorted(touched, points)]
+            groups.append((points, x[slots], y[slots], count))
+    return groups
+
+
+# --------------------------------------------------------------------------
+# The passes
+# --------------------------------------------------------------------------
 
 
 def _sweep(points, triangles, kinds, protected, only=None):
-    """One pass of :func:`simplify`; also returns the masks of kept and touched points.
+    """:func:`_sweep_pass` on a mesh given as arrays.
+
+    Returns (points, triangles, kinds, kept-points mask, touched mask of the
+    kept points), as do :func:`_boundary_sweep` and :func:`_pair_sweep`.
+    """
+    return _one_pass(_sweep_pass, points, triangles, kinds, protected, only)
+
+
+def _boundary_sweep(points, triangles, kinds, protected, only=None):
+    """:func:`_boundary_pass` on a mesh given as arrays (as :func:`_sweep`)."""
+    return _one_pass(_boundary_pass, points, triangles, kinds, protected, only)
+
+
+def _pair_sweep(points, triangles, kinds, protected, dirty=None):
+    """:func:`_pair_pass` on a mesh given as arrays (as :func:`_sweep`)."""
+    return _one_pass(_pair_pass, points, triangles, kinds, protected, dirty)
+
+
+def _one_pass(sweep, points, triangles, kinds, protected, only):
+    mesh = _Mesh(points, triangles, kinds, protected)
+    touched = sweep(mesh, None if only is None else np.asarray(only, bool))
+    out = mesh.compacted()
+    return (*out, touched[out[3]])
+
+
+def _sweep_pass(mesh, only=None):
+    """One sweep of :func:`simplify` over the single points inside; the touched points (N,).
 
     Visits the points in order; the star of a point is solved from the answers
     of :func:`_initial_answers` while no removal has touched it, else from its
     current triangles (kept as a set, built the way the plain sweep builds it,
     since the set's order picks the star's first corner).  Only the points a
-    removal touched are visited besides those whose star can go.  Triangles
-    and points are kept in flat lists of numbers (few objects for the
-    garbage collector to walk).  With ``only`` (a mask of points), the others
+    removal touched are visited besides those whose star can go.  The stars
+    of the mesh as it was, and their triangles' corners, are read from its
+    arrays when first visited.  With ``only`` (a mask of points), the others
     are visited only when a removal touches them (for stars that an earlier
     sweep has kept as they are).
     """
-    xy = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    n = len(xy)
-    tri_array = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
-    m = len(tri_array)
-    corner = tri_array.ravel().tolist()  # triangle k: corner[3 k], corner[3 k + 1], corner[3 k + 2]
-    labels = list(kinds)
-    alive = [True] * m
-    # the stars of the mesh as given: triangle indices around each point, ascending
-    by_point, first = _corner_index(tri_array, n)
-    around0 = (by_point // 3).tolist()
-    bounds = first.tolist()
-    px, py = xy[:, 0].tolist(), xy[:, 1].tolist()
-    skipped = protected if only is None else protected | ~only
-    answers, scalar = _initial_answers(xy, tri_array, skipped, by_point, first)
-    kept_fixed = protected.tolist()
+    # the sets' order depends on the triangles' numbers: those of the
+    # compacted mesh, the new ones numbered on in the order they are made
+    mesh.compact()
+    m = mesh.size
+    tri, by_point, first = mesh.tri[:m], mesh.by_point, mesh.first
+    skipped = mesh.fixed if only is None else mesh.fixed | ~only
+    answers, scalar = _initial_answers(mesh.xy, tri, skipped, by_point, first, mesh.verdicts)
+    px, py, kept_fixed = mesh.px, mesh.py, mesh.fixed_list
+    # the stars of the points to visit, and of their neighbours that a removal
+    # would touch, read at once (the mesh as given: the sweep's around0)
+    pending = sorted(set(answers) | scalar)
+    stars = _Stars(mesh)
+    owner, row = stars.fetch(np.array(pending, dtype=np.intp))
+    near = tri[row]
+    extra = np.zeros(mesh.n, dtype=bool)
+    extra[near[(near > owner[:, None]) & ~mesh.fixed[near]]] = True
+    extra[pending] = False
+    stars.fetch(np.flatnonzero(extra))
+    around0, corners = stars.star, stars.corners
+    expected = _expect_sweep(mesh, answers, around0, corners)
     # the current stars of the points still to visit that a removal touched: the
     # sets of the plain sweep, built and changed as it does (their order decides)
     changed: dict[int, set[int]] = {}
-    pending = sorted(set(answers) | scalar)
+    killed_all: list[int] = []
+    added: list[int] = []
+    removed: list[int] = []
+    # a star touched by just the removals foreseen is as foreseen: count those
+    # (hits) and note the points touched by others (missed)
+    foreseen, predicted = expected.at.get, expected.removed
+    hits: dict[int, int] = {}
+    missed: set[int] = set()
+    toucher: dict[int, int] = {}
+    heappop, heappush, touched = heapq.heappop, heapq.heappush, changed.get
     last = -1
     while pending:
-        v = heapq.heappop(pending)
+        v = heappop(pending)
         if v == last:
             continue
         last = v
         star = changed.pop(v, None)
         if star is not None or v in scalar:
-            if star is None:
-                star = set(around0[bounds[v] : bounds[v + 1]])
-            new = _solve_current(v, star, corner, px, py)
+            guess = None if star is None else foreseen(v)
+            if guess is not None and v not in missed and hits.get(v) == guess[2]:
+                new = expected.star_at(guess, v, star, corners)
+            else:
+                if star is None:
+                    star = set(around0(v))
+                new = _solve_current(v, star, corners, px, py, expected)
             if new is None:
                 continue
             killed: Iterable[int] = star
+            good = False
         else:
             new = answers[v]
-            killed = around0[bounds[v] : bounds[v + 1]]
+            killed = around0(v)
+            good = v in predicted
+        removed.append(v)
+        killed_all.extend(killed)
         for k in killed:
-            alive[k] = False
-            for c in range(3 * k, 3 * k + 3):
-                u = corner[c]
+            for u in corners[k]:
                 if u > v and not kept_fixed[u]:
-                    s = changed.get(u)
+                    s = touched(u)
                     if s is None:
-                        s = changed[u] = set(around0[bounds[u] : bounds[u + 1]])
-                        heapq.heappush(pending, u)
+                        s = changed[u] = set(around0(u))
+                        heappush(pending, u)
                     s.discard(k)
+                    if toucher.get(u) != v:
+                        toucher[u] = v
+                        if good:
+                            hits[u] = hits.get(u, 0) + 1
+                        else:
+                            missed.add(u)
         # the new triangles, three corners each
-        k = len(alive)
-        count = len(new) // 3
-        corner.extend(new)
-        labels.extend([SIMPLIFIED] * count)
-        alive.extend([True] * count)
-        for c, u in enumerate(new):
-            if u > v and not kept_fixed[u]:
-                changed[u].add(k + c // 3)
-    if len(alive) > m:
-        tri_array = np.concatenate(
-            [tri_array, np.array(corner[3 * m :], dtype=np.int64).reshape(-1, 3)]
-        )
-    return _compacted(xy, tri_array, labels, alive, protected, m)
+        k = m + len(added) // 3
+        added.extend(new)
+        for c in range(0, len(new), 3):
+            t = corners[k] = new[c : c + 3]
+            for u in t:
+                if u > v and not kept_fixed[u]:
+                    changed[u].add(k)
+            k += 1
+    return mesh.replace(killed_all, added, removed)
 
 
-def _compacted(points, triangles, labels, alive, protected, m):
-    """The mesh of the ``alive`` triangles, without the points that no triangle uses.
+def _expect_sweep(mesh, answers, around0, corners):
+    """The :class:`_Expected` answers for the stars that a sweep will solve one by one.
 
-    ``triangles`` (M', 3) the mesh's m triangles followed by the new ones,
-    ``labels`` their kinds, ``alive`` (M',) which stay.  Returns (points,
-    triangles, kinds, kept-points mask, touched): the kept points keep their
-    order, the triangles too (so the new ones come last), and ``touched``
-    marks the kept points whose star has changed (the corners of new
-    triangles).
+    The sweep takes the ``answers`` of the stars that no removal has touched;
+    were every star a removal touches to stay, the points that go would be
+    those with an answer that no smaller one that goes touches (a pass in
+    order, on lists), and the touched stars those of :func:`_stars_after`:
+    so are most of them.
     """
-    keep = np.flatnonzero(np.asarray(alive, dtype=bool))
-    kept = triangles[keep]
-    used = np.zeros(len(points), bool)
-    used[kept.ravel()] = True
-    used |= protected
-    touched = np.zeros(len(points), bool)
-    touched[kept[keep >= m].ravel()] = True
-    new_index = np.cumsum(used) - 1
-    return (
-        points[used],
-        new_index[kept].astype(np.int64),
-        np.array([labels[k] for k in keep.tolist()], dtype=object),
-        used,
-        touched[used],
-    )
+    kept_fixed = mesh.fixed_list
+    blocked: set[int] = set()
+    removed = []
+    for v in sorted(answers):
+        if v not in blocked:
+            removed.append(v)
+            for k in around0(v):
+                for u in corners[k]:
+                    if u > v and not kept_fixed[u]:
+                        blocked.add(u)
+    expected = _Expected(removed)
+    for points, x, y, count in _stars_after(
+        mesh, removed, [answers[v] for v in removed], ~mesh.fixed
+    ):
+        good = np.zeros(len(points), dtype=bool)
+        if 3 <= x.shape[1] <= MAX_STAR:
+            good, _, order = _chain_cycles(x, y)
+            expected.add_cycles(mesh.xy, order[good], points[good], count[good])
+        # the others have no answer: no cycle, or too few or many triangles
+        expected.none_at(points[~good], count[~good])
+    return expected
 
 
-def _solve_current(v, star, corner, px, py):
+def _solve_current(v, star, corners, px, py, expected=None):
     """The new triangles for the star of ``v`` from its current triangles, or None.
 
     The plain sweep's step: the star's link (the directed edges opposite v,
     taken in the set's order) must chain into one cycle, which starts at the
-    first edge's tail; then :func:`_triangulate_star`.
+    first edge's tail; then :func:`_triangulate_star`, unless ``expected``
+    (:class:`_Expected`) has the answer.  ``corners`` maps a triangle to its
+    three corners.
     """
     if not star or len(star) > MAX_STAR:
         return None
     link: dict[int, int] = {}
     for k in star:
         # the edge opposite v: (b, c), (c, a) or (a, b)
-        a, b = corner[3 * k], corner[3 * k + 1]
+        a, b, c = corners[k]
         if a == v:
-            link[b] = corner[3 * k + 2]
+            link[b] = c
         elif b == v:
-            link[corner[3 * k + 2]] = a
+            link[c] = a
         else:
             link[a] = b
     # Only a point inside goes: a point on P's boundary has a link that is a
@@ -715,21 +1313,29 @@ def _solve_current(v, star, corner, px, py):
     # (its test for a path popped the head and then found no head), so the
     # meshes stay as they were.  With as many edges as triangles, no head
     # means that the edges' ends are their tails.
-    if len(link) != len(star) or link.keys() != set(link.values()):
+    d = len(star)
+    if len(link) != d or link.keys() != set(link.values()):
         return None
-    start = next(iter(link))
-    order = [start]
-    while len(order) <= len(link):
-        order.append(link[order[-1]])
-    if order.pop() != start or len(set(order)) != len(order) or len(order) < 3:
+    # the edges' ends are their tails: each corner is on one cycle, which must
+    # go through all d (the plain sweep walked d steps and found none twice)
+    start = x = next(iter(link))
+    order = []
+    for _ in range(d):
+        order.append(x)
+        x = link[x]
+        if x == start:
+            break
+    if len(order) != d or d < 3:
         return None
-    found = _triangulate_polygon([px[u] for u in order], [py[u] for u in order])
+    found = _MISSING if expected is None else expected.cycle(order)
+    if found is _MISSING:
+        found = _triangulate_polygon([px[u] for u in order], [py[u] for u in order])
     if found is None:
         return None
     return tuple(order[c] for t in found for c in t)
 
 
-def _initial_answers(xy, tri_array, skipped, by_point, first):
+def _initial_answers(xy, tri_array, skipped, by_point, first, verdicts=None):
     """The plain sweep's answer for every star of the mesh as given, but the ``skipped`` points'.
 
     Returns ``answers`` (point -> the corners of its new triangles, three by
@@ -739,6 +1345,9 @@ def _initial_answers(xy, tri_array, skipped, by_point, first):
     stars.  The links are chained with numpy, stars of one size together:
     link edges x -> y in ascending triangle order, the cycle starting at the x
     of the triangle that the plain sweep's set of triangles yields first.
+
+    With ``verdicts`` (:class:`_Verdicts`), the stars known to have no answer
+    are left out, and those found so here are noted.
     """
     n = len(xy)
     counts = np.diff(first)
@@ -746,35 +1355,65 @@ def _initial_answers(xy, tri_array, skipped, by_point, first):
     # (a repeated corner counts twice in counts, once in the plain sweep's set)
     scalar = set(np.flatnonzero(flagged & ~skipped).tolist())
     candidate = ~skipped & ~flagged & (counts >= 3) & (counts <= MAX_STAR)
+    if verdicts is not None:
+        candidate &= ~verdicts.hopeless
+    everyone = np.flatnonzero(candidate)
+    sizes = counts[everyone]
     tri_of = by_point // 3
     corner_of = by_point % 3
     answers: dict[int, tuple[int, ...]] = {}
     for d in range(3, MAX_STAR + 1):
-        vs = np.flatnonzero(candidate & (counts == d))
+        vs = everyone[sizes == d]
+        slots = first[vs][:, None] + np.arange(d)[None, :]
+        tk = tri_of[slots]
+        if verdicts is not None:
+            # the same polygon from the same corner as when it was found to have
+            # none (the link starts at the tail of the lead's edge opposite v)
+            known = np.flatnonzero(verdicts.tried[vs] >= 0)
+            lead = tri_array[_leads(tk[known])]
+            at = (lead == vs[known, None]).argmax(axis=1)
+            start = lead[np.arange(len(known)), (at + 1) % 3]
+            again = np.zeros(len(vs), dtype=bool)
+            again[known] = start == verdicts.tried[vs[known]]
+            vs, slots, tk = vs[~again], slots[~again], tk[~again]
         if len(vs) < _FEW:
             scalar.update(vs.tolist())
             continue
-        slots = first[vs][:, None] + np.arange(d)[None, :]
-        tk = tri_of[slots]
         good, slot, order = _link_cycles(tri_array, tk, corner_of[slots])
+        if verdicts is not None:
+            verdicts.inside[vs[good]] = True
         # most stars lack two ears to cut, whichever corner they start at
         if d > 3:
-            good[good] = _two_tips(xy[order[good]])
+            good[good] = _by_blocks(lambda c: _two_tips_block(xy[c]), order[good])
+        if verdicts is not None:
+            verdicts.hopeless[vs[~good]] = True
         vs, tk, slot, order = vs[good], tk[good], slot[good], order[good]
         if not len(vs):
             continue
         # start where the plain sweep starts: at the triangle its set yields first
-        # (CPython's order; rows in chunks, few lists alive for the garbage collector)
-        lead = np.empty(len(tk), dtype=np.int64)
-        for c in range(0, len(tk), 1024):
-            lead[c : c + 1024] = [next(iter(set(row))) for row in tk[c : c + 1024].tolist()]
-        shift = (np.take_along_axis(tk, slot, axis=1) == lead[:, None]).argmax(axis=1)
+        shift = (np.take_along_axis(tk, slot, axis=1) == _leads(tk)[:, None]).argmax(axis=1)
         order = np.take_along_axis(order, (shift[:, None] + np.arange(d)) % d, axis=1)
         found, triangles = _solve_stars(xy[order])
+        if verdicts is not None:
+            none = np.ones(len(vs), dtype=bool)
+            none[found] = False
+            verdicts.tried[vs[none]] = order[none, 0]
         new = np.take_along_axis(order[found], triangles.reshape(len(found), 3 * (d - 2)), axis=1)
         for v, corners in zip(vs[found].tolist(), new.tolist(), strict=True):
             answers[v] = tuple(corners)
     return answers, scalar
+
+
+def _leads(tk):
+    """(S,) the triangle that the plain sweep's set of the triangles ``tk[s]`` yields first.
+
+    CPython's order of a set of small integers built from them in ascending
+    order; rows in chunks, few lists alive for the garbage collector.
+    """
+    lead = np.empty(len(tk), dtype=np.int64)
+    for c in range(0, len(tk), 1024):
+        lead[c : c + 1024] = [next(iter(set(row))) for row in tk[c : c + 1024].tolist()]
+    return lead
 
 
 def _link_cycles(tri_array, tk, pos):
@@ -787,10 +1426,15 @@ def _link_cycles(tri_array, tk, pos):
     ``order`` (S, d), their tails: the link counter-clockwise around the
     centre.  Rows that are not ``good`` hold garbage.
     """
-    d = tk.shape[1]
     # the link edge x -> y of triangle (centre, x, y)
-    x = tri_array[tk, (pos + 1) % 3]
-    y = tri_array[tk, (pos + 2) % 3]
+    return _by_blocks(
+        lambda t, p: _chain_cycles(tri_array[t, (p + 1) % 3], tri_array[t, (p + 2) % 3]), tk, pos
+    )
+
+
+def _chain_cycles(x, y):
+    """:func:`_link_cycles` of the link edges ``x -> y`` (S, d) of stars, in any order."""
+    d = x.shape[1]
     srt = np.sort(x, axis=1)
     good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)  # as many link edges as triangles
     # next_slot[s, a]: the slot whose x is y[s, a]; every x must be some y (no head)
@@ -799,8 +1443,8 @@ def _link_cycles(tri_array, tk, pos):
     next_slot = meets.argmax(axis=2)
     # walk the link from slot 0: one cycle through all d corners (back at the
     # start after d steps, none twice), whichever corner it starts at
-    rows = np.arange(len(tk))
-    slot = np.zeros((len(tk), d), dtype=np.intp)
+    rows = np.arange(len(x))
+    slot = np.zeros((len(x), d), dtype=np.intp)
     for step in range(1, d):
         slot[:, step] = next_slot[rows, slot[:, step - 1]]
     order = np.take_along_axis(x, slot, axis=1)
@@ -809,7 +1453,37 @@ def _link_cycles(tri_array, tk, pos):
     return good, slot, order
 
 
-def _pair_sweep(points, triangles, kinds, protected, dirty=None):
+def _chain_paths(x, y):
+    """The links ``x -> y`` (S, d) of fans, in any order, chained into paths, with numpy.
+
+    Returns ``good`` (S,), whether the link is one path through d + 1 distinct
+    corners (one head, no edge twice), and ``order`` (S, d + 1), the path from
+    its head: as :func:`_solve_fan` walks it.  Rows that are not ``good`` hold
+    garbage.
+    """
+    d = x.shape[1]
+    srt = np.sort(x, axis=1)
+    good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)  # as many link edges as triangles
+    meets = y[:, :, None] == x[:, None, :]  # meets[s, a, b]: edge a leads to edge b
+    heads = ~meets.any(axis=1)
+    good &= heads.sum(axis=1) == 1
+    # the path from the head: d edges, then an end that starts none
+    row = np.arange(len(x))
+    slot = np.zeros((len(x), d), dtype=np.intp)
+    slot[:, 0] = heads.argmax(axis=1)
+    next_slot = meets.argmax(axis=2)
+    for step in range(1, d):
+        good &= meets[row, slot[:, step - 1]].any(axis=1)
+        slot[:, step] = next_slot[row, slot[:, step - 1]]
+    order = np.concatenate(
+        [np.take_along_axis(x, slot, axis=1), y[row, slot[:, -1]][:, None]], axis=1
+    )
+    srt = np.sort(order, axis=1)
+    good &= (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+    return good, order
+
+
+def _pair_pass(mesh, dirty=None):
     """Remove pairs of adjacent Steiner points inside P whose joint star can do without them.
 
     The joint star of the edge uv is the union of the stars of u and v: a
@@ -825,104 +1499,118 @@ def _pair_sweep(points, triangles, kinds, protected, dirty=None):
 
     All pairs are solved at once, polygons of one size together; then the
     pairs that can go are taken in the order of (u, v), each unless an earlier
-    one has replaced a triangle of its joint star.  Returns (points,
-    triangles, kinds, kept-points mask, dirty mask of the kept points: the
-    corners of the replaced polygons, whose stars have changed).
+    one has replaced a triangle of its joint star.  Returns the touched points
+    (N,): the corners of the replaced polygons, whose stars have changed.
+    Nothing here depends on the triangles' numbers, only on their order.
     """
-    xy = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    n = len(xy)
-    tri_array = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
-    candidate = ~np.asarray(protected, bool)
-    rows = np.arange(len(tri_array))
+    n = mesh.n
+    candidate = ~mesh.fixed
     if dirty is None:
         dirty = np.ones(n, bool)
-    elif not dirty.all():
+    if dirty.all():
+        rows = np.flatnonzero(mesh.alive[: mesh.size])
+    else:
         # a pair is tried when an end is dirty: only the stars of the dirty
         # points and of their neighbours are needed, the triangles around those
         near = np.zeros(n, bool)
-        near[tri_array[dirty[tri_array].any(axis=1)].ravel()] = True
+        near[mesh.tri[mesh.stars(np.flatnonzero(dirty))[1]].ravel()] = True
         candidate &= near
-        rows = np.flatnonzero(candidate[tri_array].any(axis=1))
-    sub = tri_array[rows]
+        rows = _distinct(mesh.stars(np.flatnonzero(candidate))[1])
+    sub = mesh.tri[rows]
     by_point, first = _corner_index(sub, n)
     # the pairs that can go, with the corners of their new triangles
     found_pairs: list[tuple[int, int]] = []
     new_corners: list[tuple[int, ...]] = []
-    for u, v, corners in _pair_polygons(sub, by_point, first, candidate, dirty):
-        found, new = _solve_polygons(xy, corners)
+    for u, v, corners in _pair_polygons(sub, by_point, first, candidate, dirty, mesh.verdicts):
+        found, new = _solve_polygons(mesh.xy, corners)
         found_pairs.extend(zip(u[found].tolist(), v[found].tolist(), strict=True))
         new_corners.extend(new)
     order = sorted(range(len(found_pairs)), key=found_pairs.__getitem__)
-    tri_of = rows[by_point // 3].tolist()
-    bounds = first.tolist()
-    alive = np.ones(len(tri_array), dtype=bool)
+    tri_of = (by_point // 3).tolist()
+    ends = np.array([found_pairs[f] for f in order], dtype=np.intp).reshape(-1, 2)
+    bounds = np.stack([first[ends], first[ends + 1]], axis=2).tolist()
+    alive = np.ones(len(sub), dtype=bool)
     added: list[int] = []
-    for f in order:
-        a, b = found_pairs[f]
-        star = tri_of[bounds[a] : bounds[a + 1]] + tri_of[bounds[b] : bounds[b + 1]]
+    removed: list[int] = []
+    for f, ((a0, a1), (b0, b1)) in zip(order, bounds, strict=True):
+        star = tri_of[a0:a1] + tri_of[b0:b1]
         if not alive[star].all():
             continue  # an earlier pair has changed the joint star
         alive[star] = False
         added.extend(new_corners[f])
-    m = len(tri_array)
-    count = len(added) // 3
-    tri_array = np.concatenate([tri_array, np.array(added, dtype=np.int64).reshape(-1, 3)])
-    labels = list(kinds) + [SIMPLIFIED] * count
-    alive = np.concatenate([alive, np.ones(count, dtype=bool)])
-    return _compacted(xy, tri_array, labels, alive, protected, m)
+        removed.extend(found_pairs[f])
+    return mesh.replace(rows[~alive], added, removed)
 
 
-def _pair_polygons(tri_array, by_point, first, candidate, dirty):
-    """The joint stars' polygons of the pairs :func:`_pair_sweep` tries.
+def _pair_polygons(tri_array, by_point, first, candidate, dirty, verdicts=None):
+    """The joint stars' polygons of the pairs :func:`_pair_pass` tries.
 
     Pairs of ``candidate`` points, whose triangles are all in ``tri_array``
     (``by_point`` and ``first`` index them by corner), one of them ``dirty``.
 
-    A list, per polygon size d ascending, of the pairs' ends ``u``, ``v``
-    (P,) and their polygons' corners (P, d).  The polygon of uv, u < v, is
+    A list, per block of candidates u and polygon size d, of the pairs' ends
+    ``u``, ``v`` (P,) and their polygons' corners (P, d).  The polygon of uv, u < v, is
     u's link from q (after v) round to p (before v), then v's link from after
-    p to before q: counter-clockwise, as the links are.
+    p to before q: counter-clockwise, as the links are.  The links are held
+    for the candidates only (``at`` numbers them), not for every point; the
+    candidates found inside are noted in ``verdicts`` (:class:`_Verdicts`).
     """
     n = len(first) - 1
     counts = np.diff(first)
     flagged = _in_degenerate(tri_array, n)
-    candidate = candidate & ~flagged & (counts >= 3) & (counts <= MAX_STAR)
+    cands = np.flatnonzero(candidate & ~flagged & (counts >= 3) & (counts <= MAX_STAR))
+    at = np.full(n, -1, dtype=np.intp)
+    at[cands] = np.arange(len(cands))
+    sizes = counts[cands]
     # the links of the candidates, counter-clockwise, padded with -1; deg 0 when not a cycle
-    deg = np.zeros(n, dtype=np.intp)
-    link = np.full((n, MAX_STAR), -1, dtype=np.intp)
+    deg = np.zeros(len(cands) + 1, dtype=np.intp)  # deg[-1]: not a candidate
+    link = np.full((len(cands), MAX_STAR), -1, dtype=np.intp)
     tri_of, corner_of = by_point // 3, by_point % 3
     for d in range(3, MAX_STAR + 1):
-        vs = np.flatnonzero(candidate & (counts == d))
-        if len(vs):
-            slots = first[vs][:, None] + np.arange(d)[None, :]
+        ws = np.flatnonzero(sizes == d)
+        if len(ws):
+            slots = first[cands[ws]][:, None] + np.arange(d)[None, :]
             good, _, order = _link_cycles(tri_array, tri_of[slots], corner_of[slots])
-            link[vs[good], :d] = order[good]
-            deg[vs[good]] = d
+            link[ws[good], :d] = order[good]
+            deg[ws[good]] = d
+            if verdicts is not None:
+                verdicts.inside[cands[ws[good]]] = True
+    # the pairs, by blocks of candidates u
+    groups = []
+    for start in range(0, len(cands), _BLOCK):
+        a, t = np.nonzero(link[start : start + _BLOCK] >= 0)
+        groups += _pairs_at(a + start, t, cands, at, link, deg, dirty)
+    return groups
+
+
+def _pairs_at(a, t, cands, at, link, deg, dirty):
+    """The groups of :func:`_pair_polygons` of the edges from candidates a, t-th in their links."""
     # the pairs: edges uv, u < v, of two candidates, at least one dirty
-    u, t = np.nonzero(link >= 0)
-    v = link[u, t]
-    use = (v > u) & (deg[v] > 0) & (dirty[u] | dirty[v])
-    u, t, v = u[use], t[use], v[use]
-    du, dv = deg[u], deg[v]
+    u = cands[a]
+    v = link[a, t]
+    b = at[v]
+    use = (v > u) & (deg[b] > 0) & (dirty[u] | dirty[v])
+    a, b, u, t, v = (x[use] for x in (a, b, u, t, v))
+    du, dv = deg[a], deg[b]
     size = du + dv - 4
     use = (size >= 3) & (size <= MAX_PAIR)
-    u, t, v, du, dv, size = u[use], t[use], v[use], du[use], dv[use], size[use]
-    i = (link[v] == u[:, None]).argmax(axis=1)  # u's place in v's link
+    a, b, u, t, v, du, dv, size = (x[use] for x in (a, b, u, t, v, du, dv, size))
+    i = (link[b] == u[:, None]).argmax(axis=1)  # u's place in v's link
     # the two links meet at p and q, the apexes of the triangles on uv (so in
     # any mesh of counter-clockwise triangles whose edges have two sides)
-    q, p = link[u, (t + 1) % du], link[u, (t - 1) % du]
-    use = (link[v, (i + 1) % dv] == p) & (link[v, (i - 1) % dv] == q)
-    u, t, v, i, du, dv, size = u[use], t[use], v[use], i[use], du[use], dv[use], size[use]
+    q, p = link[a, (t + 1) % du], link[a, (t - 1) % du]
+    use = (link[b, (i + 1) % dv] == p) & (link[b, (i - 1) % dv] == q)
+    a, b, u, t, v, i, du, dv, size = (x[use] for x in (a, b, u, t, v, i, du, dv, size))
     groups = []
     for d in range(3, MAX_PAIR + 1):
         sel = np.flatnonzero(size == d)
         if not len(sel):
             continue
         s = np.arange(d)[None, :]
-        a, b, ta, ib = u[sel, None], v[sel, None], t[sel, None], i[sel, None]
+        la, lb, ta, ib = a[sel, None], b[sel, None], t[sel, None], i[sel, None]
         da, db = du[sel, None], dv[sel, None]
         corners = np.where(
-            s < da - 1, link[a, (ta + 1 + s) % da], link[b, (ib + 2 + s - (da - 1)) % db]
+            s < da - 1, link[la, (ta + 1 + s) % da], link[lb, (ib + 2 + s - (da - 1)) % db]
         )
         # a corner twice: u and v have a third common neighbour, the union is no disk
         srt = np.sort(corners, axis=1)
@@ -941,7 +1629,7 @@ def _solve_polygons(xy, corners):
     """
     d = corners.shape[1]
     if d > 3:
-        live = np.flatnonzero(_two_tips(xy[corners]))
+        live = np.flatnonzero(_by_blocks(lambda c: _two_tips_block(xy[c]), corners))
     else:
         live = np.arange(len(corners))
     if len(live) < _FEW:
@@ -958,7 +1646,7 @@ def _solve_polygons(xy, corners):
     return live[found], [tuple(r) for r in new.tolist()]
 
 
-def _boundary_sweep(points, triangles, kinds, protected, only=None):
+def _boundary_pass(mesh, only=None):
     """Remove Steiner points on P's boundary whose fan retriangulates without them.
 
     Such a point v lies inside an input edge (input vertices are protected),
@@ -966,69 +1654,123 @@ def _boundary_sweep(points, triangles, kinds, protected, only=None):
     fan whose link is a path from a to b.  The polygon of that path, closed
     by the boundary segment from b to a, is triangulated by
     :func:`_triangulate_star`; the mesh loses v and one triangle, and the
-    boundary keeps tiling the input edge.  Returns (points, triangles, kinds,
-    kept-points mask, touched mask of the kept points).
+    boundary keeps tiling the input edge.  Returns the touched points (N,).
 
     With ``only`` (a mask of points), the others are skipped unless a removal
     touches them: when the others' fans are those an earlier sweep failed on,
-    the result is the same as without.
+    the result is the same as without.  The fans are read from the mesh's
+    arrays when first visited; nothing depends on the triangles' numbers.
     """
-    pts = np.asarray(points, dtype=np.float64)
-    tri_array = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
-    m = len(tri_array)
-    tris = tri_array.tolist()
-    labels = list(kinds)
-    alive = [True] * len(tris)
     # Only points on a boundary edge (one no other triangle has reversed) can
     # have a fan, and a removal makes no new one: the others are skipped.
-    fans = _on_boundary(tri_array, len(pts)) & ~np.asarray(protected, bool)
-    around: list[list[int]] = [[] for _ in range(len(pts))]
-    for k in np.flatnonzero(fans[tri_array].any(axis=1)).tolist():
-        for v in tris[k]:
-            around[v].append(k)
-    pending = np.flatnonzero(fans if only is None else fans & only).tolist()  # a heap
-    answers = _fan_answers(pts, tri_array, pending)
-    queued = np.zeros(len(pts), bool)
-    queued[pending] = True
-    can_fan, queued_list = fans.tolist(), queued.tolist()
-    changed = [False] * len(pts)  # whose fan a removal has changed
-    px, py = pts[:, 0].tolist(), pts[:, 1].tolist()
+    fans = mesh.boundary() & ~mesh.fixed
+    visit = np.flatnonzero(fans if only is None else fans & only)
+    answers = _fan_answers(mesh.xy, mesh.tri[_distinct(mesh.stars(visit)[1])], visit)
+    px, py = mesh.px, mesh.py
+    # the fans that may go, and their neighbours on the boundary (a removal
+    # touches those), read at once; the others' answers say that they stay
+    stars = _Stars(mesh)
+    ask = np.array([answers.get(v, ()) is not None for v in visit.tolist()], dtype=bool)
+    owner, row = stars.fetch(visit[ask])
+    near = mesh.tri[row]
+    extra = np.zeros(mesh.n, dtype=bool)
+    extra[near[(near > owner[:, None]) & fans[near]]] = True
+    extra[visit[ask]] = False
+    stars.fetch(np.flatnonzero(extra))
+    corners = stars.corners
+    expected = _expect_boundary(mesh, visit, answers, fans)
+    around_new: dict[int, list[int]] = {}  # point -> its triangles made here
+    dead: set[int] = set()
+    changed: set[int] = set()  # whose fan a removal has changed
+    # the fans whose answer says that they stay are visited only when touched
+    pending = visit[ask].tolist()  # a heap
+    queued = set(pending)
+    added: list[int] = []
+    removed: list[int] = []
+    k = mesh.size  # the next new triangle's row
+    # as in the sweep: the fans touched by just the removals foreseen
+    foreseen, predicted = expected.at.get, expected.removed
+    hits: dict[int, int] = {}
+    missed: set[int] = set()
+    toucher: dict[int, int] = {}
     while pending:
         v = heapq.heappop(pending)
-        if not changed[v] and v in answers:
+        if v not in changed and v in answers:
             new = answers[v]
             if new is None:
                 continue
-            star = around[v]
+            star = stars.star(v)
+            good = v in predicted
         else:
-            star = [k for k in around[v] if alive[k]]
-            new = _solve_fan(v, star, tris, px, py)
-            if new is None:
-                continue
-        for k in star:
-            alive[k] = False
+            guess = foreseen(v)
+            if guess is not None and v not in missed and hits.get(v) == guess[2]:
+                new = expected.fan_at(guess)
+                if new is None:
+                    continue
+                star = [t for t in stars.star(v) + around_new.get(v, []) if t not in dead]
+            else:
+                star = [t for t in stars.star(v) + around_new.get(v, []) if t not in dead]
+                new = _solve_fan(v, star, corners, px, py, expected)
+                if new is None:
+                    continue
+            good = False
+        dead.update(star)
+        removed.append(v)
         for c in range(0, len(new), 3):
             t = new[c : c + 3]
-            tris.append(t)
-            labels.append(SIMPLIFIED)
-            alive.append(True)
+            corners[k] = t
             for u in t:
-                around[u].append(len(tris) - 1)
-                changed[u] = True
-                if u > v and can_fan[u] and not queued_list[u]:
-                    queued_list[u] = True
-                    heapq.heappush(pending, u)
-    tri_array = np.concatenate([tri_array, np.array(tris[m:], dtype=np.int64).reshape(-1, 3)])
-    return _compacted(pts, tri_array, labels, alive, np.asarray(protected, bool), m)
+                around_new.setdefault(u, []).append(k)
+                changed.add(u)
+                if u > v:
+                    if fans[u] and u not in queued:
+                        queued.add(u)
+                        heapq.heappush(pending, u)
+                    if toucher.get(u) != v:
+                        toucher[u] = v
+                        if good:
+                            hits[u] = hits.get(u, 0) + 1
+                        else:
+                            missed.add(u)
+            k += 1
+        added.extend(new)
+    return mesh.replace(list(dead), added, removed)
 
 
-def _solve_fan(v, star, tris, px, py):
+def _expect_boundary(mesh, visit, answers, fans):
+    """The :class:`_Expected` answers for the fans that a boundary pass will solve one by one.
+
+    As :func:`_expect_sweep`: the fans with an answer that no smaller one
+    that goes touches would go, were every fan they touch to stay.
+    """
+    blocked: set[int] = set()
+    removed = []
+    for v in visit.tolist():
+        new = answers.get(v)
+        if new is not None and v not in blocked:
+            removed.append(v)
+            blocked.update(u for u in new if u > v)
+    expected = _Expected(removed)
+    for points, x, y, count in _stars_after(mesh, removed, [answers[v] for v in removed], fans):
+        if x.shape[1] == 1:
+            continue  # (a fan of one triangle is left to _solve_fan)
+        good = np.zeros(len(points), dtype=bool)
+        if x.shape[1] < MAX_STAR:
+            good, order = _chain_paths(x, y)
+            expected.add_paths(mesh.xy, order[good], points[good], count[good])
+        # the others have no answer: no path, or too many triangles
+        expected.none_at(points[~good], count[~good])
+    return expected
+
+
+def _solve_fan(v, star, tris, px, py, expected=None):
     """The new triangles for the fan ``star`` of ``v`` on P's boundary, or None.
 
     The link must be one path (a single head, d + 1 distinct corners for d
     triangles) whose ends a and b hold v between them on a line; then
-    :func:`_triangulate_polygon` of the path.  The corners of the new
-    triangles, three by three.
+    :func:`_triangulate_polygon` of the path, unless ``expected``
+    (:class:`_Expected`) has the answer.  The corners of the new triangles,
+    three by three.
     """
     if not star or len(star) >= MAX_STAR:
         return None
@@ -1037,15 +1779,20 @@ def _solve_fan(v, star, tris, px, py):
         a, b, c = tris[k]
         x, y = (b, c) if a == v else (c, a) if b == v else (a, b)
         link[x] = y
-    if len(link) != len(star):
+    d = len(star)
+    if len(link) != d:
         return None
-    heads = set(link) - set(link.values())
+    heads = link.keys() - link.values()
     if len(heads) != 1:
         return None  # inside the region (a cycle), or not a manifold star
-    order = [heads.pop()]
-    while order[-1] in link and len(order) <= len(link):
-        order.append(link[order[-1]])
-    if len(order) != len(link) + 1 or len(set(order)) != len(order):
+    x = heads.pop()
+    order = [x]
+    for _ in range(d):
+        x = link.get(x)
+        if x is None:
+            break
+        order.append(x)
+    if len(order) != d + 1 or len(set(order)) != d + 1:
         return None
     a, b = order[0], order[-1]
     abx, aby = px[b] - px[a], py[b] - py[a]
@@ -1055,7 +1802,9 @@ def _solve_fan(v, star, tris, px, py):
     wx, wy = px[v] - px[a], py[v] - py[a]
     if abs(abx * wy - aby * wx) > 1e-12 * span or not 0 < abx * wx + aby * wy < span:
         return None
-    found = _triangulate_polygon([px[u] for u in order], [py[u] for u in order])
+    found = _MISSING if expected is None else expected.path(order)
+    if found is _MISSING:
+        found = _triangulate_polygon([px[u] for u in order], [py[u] for u in order])
     if found is None:
         return None
     return tuple(order[c] for t in found for c in t)
@@ -1079,32 +1828,15 @@ def _fan_answers(xy, tri_array, visit):
     by_point, first = _corner_index(sub, n)
     counts = np.diff(first)
     answers: dict[int, tuple[int, ...] | None] = {}
+    everyone = np.flatnonzero(todo)
+    sizes = counts[everyone]
     for d in range(2, MAX_STAR):
-        vs = np.flatnonzero(todo & (counts == d))
+        vs = everyone[sizes == d]
         if len(vs) < _FEW:
             continue
         slots = first[vs][:, None] + np.arange(d)[None, :]
         tk, pos = by_point[slots] // 3, by_point[slots] % 3
-        x = sub[tk, (pos + 1) % 3]
-        y = sub[tk, (pos + 2) % 3]
-        srt = np.sort(x, axis=1)
-        good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)  # as many link edges as triangles
-        meets = y[:, :, None] == x[:, None, :]  # meets[s, a, b]: edge a leads to edge b
-        heads = ~meets.any(axis=1)
-        good &= heads.sum(axis=1) == 1
-        # the path from the head: d edges, then an end that starts none
-        row = np.arange(len(vs))
-        slot = np.zeros((len(vs), d), dtype=np.intp)
-        slot[:, 0] = heads.argmax(axis=1)
-        next_slot = meets.argmax(axis=2)
-        for step in range(1, d):
-            good &= meets[row, slot[:, step - 1]].any(axis=1)
-            slot[:, step] = next_slot[row, slot[:, step - 1]]
-        order = np.concatenate(
-            [np.take_along_axis(x, slot, axis=1), y[row, slot[:, -1]][:, None]], axis=1
-        )
-        srt = np.sort(order, axis=1)
-        good &= (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+        good, order = _chain_paths(sub[tk, (pos + 1) % 3], sub[tk, (pos + 2) % 3])
         # the sanity check of _solve_fan: v between a and b on a line
         a, b = xy[order[:, 0]], xy[order[:, -1]]
         abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
