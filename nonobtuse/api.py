@@ -12,7 +12,7 @@ from .packing import pack
 from .triangulation import assemble
 
 
-def triangulate(region, *, points=None, recorder=None, simplify=True):
+def triangulate(region, *, points=None, recorder=None, simplify=True, collapse=False):
     """Nonobtuse triangulation of a polygonal region with O(n) triangles.
 
     The algorithm of Bern, Mitchell and Ruppert: stage 1 packs the region with
@@ -33,6 +33,11 @@ def triangulate(region, *, points=None, recorder=None, simplify=True):
         without them, nonobtuse (:mod:`nonobtuse.triangulation.simplify`);
         about a quarter fewer triangles.  The mesh before that step is kept in
         ``Triangulation.assembled``.
+    collapse : after simplifying, also replace pairs of adjacent Steiner
+        points by one new point whose fan is nonobtuse, in rounds
+        (:mod:`nonobtuse.triangulation.collapse`): CG:SHOP median 20.6 -> 7.3
+        triangles per vertex.  Off by default until it has been measured at
+        scale (it moves points, so the mesh is no longer the constructions').
 
     Returns
     -------
@@ -57,13 +62,13 @@ def triangulate(region, *, points=None, recorder=None, simplify=True):
         multi = False
     if multi:
         parts = [
-            triangulate(r, recorder=recorder, simplify=simplify)
+            triangulate(r, recorder=recorder, simplify=simplify, collapse=collapse)
             for r in regions_from_shapely(region, points=points or ())
         ]
         return _merge(parts)
     reg = as_region(region, points=points)
     with _collector_relaxed():
-        return _triangulate(reg, recorder, simplify)
+        return _triangulate(reg, recorder, simplify, collapse)
 
 
 #: allocations between two young-generation passes of the cyclic collector
@@ -88,7 +93,7 @@ def _collector_relaxed():
         gc.set_threshold(*was)
 
 
-def _triangulate(reg, recorder, simplify):
+def _triangulate(reg, recorder, simplify, collapse):
     """:func:`triangulate` of one validated :class:`~nonobtuse.Region`."""
     packing = pack(reg, recorder=recorder)
     pts, tris, kinds, extra = assemble(packing, recorder=recorder)
@@ -103,6 +108,13 @@ def _triangulate(reg, recorder, simplify):
         protected = np.zeros(len(pts), bool)
         protected[: reg.n_vertices + len(reg.points)] = True
         pts, tris, kinds = remove_steiner_points(pts, tris, kinds, protected)
+        if collapse:
+            # then pairs of Steiner points collapsed into one; simplify kept the
+            # protected points first, in order
+            from .triangulation.collapse import collapse as collapse_pairs
+
+            kept = np.arange(len(pts)) < protected.sum()
+            pts, tris, kinds = collapse_pairs(pts, tris, kinds, kept)
         if recorder is not None:
             recorder.emit(
                 MeshSimplified(len(assembled[0]) - len(pts), len(assembled[1]) - len(tris))

@@ -1,0 +1,626 @@
+"""Past simplification: Steiner points removed in batches, and pairs collapsed into one.
+
+:mod:`.simplify` removes a Steiner point when the polygon of its star (or of
+the joint star of two points inside) has a nonobtuse triangulation by
+diagonals.  This pass adds two kinds of move and runs all of them in rounds,
+with numpy over every candidate of a round at once (:func:`_collapse_round`):
+
+* Collapses.  Two adjacent points u and v inside P are replaced by one new
+  point w inside their joint polygon Q (the union of their stars,
+  :func:`~.simplify._pair_polygons`) whose fan (w, q_i, q_i+1) over Q's d
+  corners is nonobtuse: the pair's d + 2 triangles become d.  Where one of
+  them lies on P's boundary it goes and the other moves (one triangle
+  fewer; a point on the boundary never moves, :func:`_boundary_pairs`).
+* Removals, as simplify's, of single points inside (two triangles) and on
+  the boundary (one), of pairs inside (four), and of a point on the
+  boundary with one inside (three).
+
+A round takes the moves by what they save, removals before collapses, then
+in the order of their points, each unless an earlier one has replaced a
+triangle of its polygon; every move replaces the triangles of a polygon by
+others with the same boundary, so the mesh stays conforming.  The next round
+looks only at the points whose stars have changed (the others would fail as
+they did), until none moves.  Collapses free many neighbours, which let more
+pairs collapse: on the CG:SHOP instances the median falls from about 20.6 to
+about 7.3 triangles per input vertex.
+
+Where w may go.  A fan triangle (w, a, b) on the edge ab of Q is nonobtuse
+when w lies in the strip over ab (the angles at a and b, linear conditions),
+left of ab, and outside the disk with diameter ab (the angle at w).  So Q
+must be convex (every corner's angle is split into two of at most pi/2) and
+have four corners at least (the angles at w add up to 2 pi).  The search
+maximises the fan's *score*, the smallest cosine of its 3 d angles, until it
+is >= 0 (:func:`_centres`):
+
+* no tight corner: a pattern search in the plane from the best of four seeds
+  (u, v, their midpoint, the corners' mean);
+* a tight corner c (its angle within :data:`TIGHT` of pi, mostly a straight
+  angle: a tangency point on a side of P or of a disk) leaves w no room off
+  its bisector, where both angles at c are half of c's: w = q_c + t b_c, and
+  the search is along t;
+* two tight corners or more: the crossing of the first two bisectors (for
+  tangency points of one disk, its centre).
+
+The new point's coordinates are whatever doubles the search gives; what
+decides is :func:`~.simplify._shapely`, simplify's own test of its triangles
+(nonobtuse up to rounding, the slack capped at :data:`~.simplify.SLACK_CAP`),
+on the very doubles of the mesh, and a bound on slivers (:data:`MIN_SINE`).
+The search's decisions use + - * / and square roots only, so they are the
+same on every CPU (numpy's ``arctan2`` may differ in the last bit between
+SIMD kinds).
+
+Cost: per round O(candidates * d**3) for the removals' programme (simplify's
+batches) and O(pairs * d * STEPS) for the search, on the stars that changed,
+rounds shrinking by about a fifth each.  In CPU time about 1.6 times
+simplify's on ``benchmarks/common.simple_polygon(10000, 0)`` (17 s against
+11 s) and 3 times on the small CG:SHOP instances (numpy's fixed costs).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import simplify as simp
+
+#: rounds at most (they stop when nothing moves: about 25 on a 10^4-vertex polygon)
+ROUNDS = 200
+#: a corner whose turn has a smaller sine (its angle within 1e-3 of pi) pins w to its bisector
+TIGHT = 1e-3
+#: steps of the pattern search for a new point
+STEPS = 24
+#: the search for w stops at this score (the cosine of the fan's largest angle): any
+#: nonobtuse fan will do (a margin of 0.15, 8.6 degrees, costs a third more time, for as many)
+GOOD = 0.0
+#: after step k >= 4 of the search, a problem whose score is below -HOPELESS / k is given
+#: up (on the CG:SHOP instances that loses none of the problems that succeed)
+HOPELESS = 0.8
+#: every angle of a new fan triangle has a sine of this much at least (no slivers)
+MIN_SINE = 1e-6
+#: polygon sizes whose searches run together (less padding)
+BUCKETS = ((4, 6), (7, 8), (9, 10), (11, 10**9))
+
+
+def collapse(points, triangles, kinds, protected):
+    """Remove and collapse Steiner points, in rounds until none moves.
+
+    Parameters
+    ----------
+    points : (N, 2) array; triangles : (M, 3) CCW; kinds : (M,) labels.
+    protected : (N,) bool, points that must stay where they are (input
+        vertices, point holes).
+
+    Returns
+    -------
+    points, triangles, kinds
+        The kept points keep their order (the protected ones all stay, so
+        input vertices stay first), the new points come after them; new
+        triangles are labelled :data:`~.simplify.SIMPLIFIED`.
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    tris = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
+    labels = np.asarray(kinds, dtype=object)
+    fixed = np.asarray(protected, bool)
+    dirty = np.ones(len(pts), bool)
+    for _ in range(ROUNDS):
+        pts, tris, labels, keep, dirty, moved = _collapse_round(pts, tris, labels, fixed, dirty)
+        fixed = np.concatenate([fixed, np.zeros(len(keep) - len(fixed), bool)])[keep]
+        if not moved:
+            break
+    return pts, tris, labels
+
+
+def _collapse_round(points, triangles, kinds, protected, dirty):
+    """One round: every move of a point or pair with a ``dirty`` point, the best first.
+
+    The moves and the triangles they save (see the module docstring): removals
+    of a point inside (2) or on the boundary (1), of a pair inside (4) or of
+    one on the boundary and one inside (3), by :func:`~.simplify._solve_polygons`;
+    collapses of a pair inside (2) or of one on the boundary and one inside
+    (1), by :func:`_centres`.  The removals that save 2 or more come first,
+    and the pairs they touch need no search.  Returns (points, triangles,
+    kinds, kept-points mask, touched mask of the kept points: the corners of
+    the new triangles, the number of new triangles: 0 when nothing moved);
+    the new points come last.
+    """
+    xy, tri_array, n = points, triangles, len(points)
+    candidate = ~protected
+    rows = np.arange(len(tri_array))
+    if not dirty.all():
+        # the moves with a dirty point: the stars of those and of their neighbours
+        near = np.zeros(n, bool)
+        near[tri_array[dirty[tri_array].any(axis=1)].ravel()] = True
+        candidate &= near
+        rows = np.flatnonzero(candidate[tri_array].any(axis=1))
+    sub = tri_array[rows]
+    by_point, first = simp._corner_index(sub, n)
+    counts = np.diff(first)
+    # (a candidate's star is whole in sub: its boundary edges are the mesh's)
+    boundary = simp._on_boundary(sub, n)
+    flagged = simp._in_degenerate(sub, n)
+    deg, link = _links(sub, by_point, first, candidate & ~flagged & ~boundary)
+    fans = []
+    for d in range(2, simp.MAX_STAR):
+        points = np.flatnonzero(candidate & ~flagged & boundary & (counts == d))
+        if len(points):
+            fans.append(_fans(xy, sub, by_point, first, points, d))
+    # the polygons of the removals: (u, v or -1, corners (P, d), triangles saved)
+    polygons = []
+    for d in range(3, simp.MAX_STAR + 1):
+        vs = np.flatnonzero((deg == d) & dirty)
+        polygons.append((vs, np.full(len(vs), -1), link[vs, :d], 2))
+    for points, path in fans:
+        sel = dirty[points]
+        polygons.append((points[sel], np.full(sel.sum(), -1), path[sel], 1))
+    pairs = [
+        (u, v, c, 4, 2) for u, v, c in simp._pair_polygons(sub, by_point, first, candidate, dirty)
+    ]
+    pairs += _boundary_pairs(deg, link, fans, dirty)
+    polygons += [(u, v, c, g) for u, v, c, g, _ in pairs]
+    # one batch per size (few polygons are solved one by one, in Python)
+    by_size: dict[int, list] = {}
+    for u, v, corners, gain in polygons:
+        if len(u):
+            by_size.setdefault(corners.shape[1], []).append((u, v, corners, np.full(len(u), gain)))
+    removals = []
+    for _, parts in sorted(by_size.items()):
+        u, v, corners, gain = (np.concatenate([g[k] for g in parts]) for k in range(4))
+        found, new = simp._solve_polygons(xy, corners)
+        removals.extend(
+            (-g, 0, a, b, t)
+            for g, a, b, t in zip(
+                gain[found].tolist(), u[found].tolist(), v[found].tolist(), new, strict=True
+            )
+        )
+    removals.sort(key=lambda m: m[:4])
+    tri_of = rows[by_point // 3].tolist()
+    bounds = first.tolist()
+    alive = np.ones(len(tri_array), dtype=bool)
+    added: list[int] = []
+    fans_taken: list[int] = []
+
+    def take(moves):
+        # each move unless an earlier one has replaced a triangle of its polygon
+        for _, kind, a, b, what in moves:
+            star = tri_of[bounds[a] : bounds[a + 1]]
+            if b >= 0:
+                star = star + tri_of[bounds[b] : bounds[b + 1]]
+            if alive[star].all():
+                alive[star] = False
+                if kind:
+                    fans_taken.append(what)
+                else:
+                    added.extend(what)
+
+    # the removals that save more than a collapse can, first
+    split = next((f for f, m in enumerate(removals) if -m[0] < 2), len(removals))
+    take(removals[:split])
+    dead = np.zeros(n, bool)
+    dead[tri_array[~alive].ravel()] = True
+    u, v, corners, count, gain = _padded([(u, v, c, g) for u, v, c, _, g in pairs])
+    # a fan needs four corners at least and a convex polygon
+    xe, ye = _wrapped(xy, corners, count)
+    use = np.flatnonzero((count >= 4) & ~dead[u] & ~dead[v])
+    use = use[_convex(xe[use], ye[use], count[use])]
+    u, v, corners, count, xe, ye, gain = (t[use] for t in (u, v, corners, count, xe, ye, gain))
+    seeds_x = np.stack([xy[u, 0], xy[v, 0], 0.5 * (xy[u, 0] + xy[v, 0]), _mean(xe, count)], 1)
+    seeds_y = np.stack([xy[u, 1], xy[v, 1], 0.5 * (xy[u, 1] + xy[v, 1]), _mean(ye, count)], 1)
+    wx, wy, score = _centres(xe, ye, count, seeds_x, seeds_y)
+    hit = np.flatnonzero(score >= 0)
+    hit = hit[_fan_ok(xe[hit], ye[hit], count[hit], wx[hit], wy[hit])]
+    rest = removals[split:] + [
+        (-g, 1, a, b, h)
+        for g, a, b, h in zip(
+            gain[hit].tolist(), u[hit].tolist(), v[hit].tolist(), hit.tolist(), strict=True
+        )
+    ]
+    rest.sort(key=lambda m: m[:4])
+    take(rest)
+    fans_of = np.array(fans_taken, dtype=np.intp)
+    # the fans (q_i-1, q_i, w) of the collapses, w = n, n + 1, ... in their order
+    ring, size = corners[fans_of], count[fans_of]
+    i = np.arange(ring.shape[1])[None, :]
+    prev = np.take_along_axis(ring, np.where(i == 0, size[:, None] - 1, i - 1), axis=1)
+    centre = np.broadcast_to(n + np.arange(len(fans_of))[:, None], ring.shape)
+    real = i < size[:, None]
+    new = np.stack([prev[real], ring[real], centre[real]], axis=1)
+    added_tris = np.concatenate([np.array(added, dtype=np.int64).reshape(-1, 3), new])
+    m, k = len(tri_array), len(added_tris)
+    xy = np.concatenate([xy, np.stack([wx[fans_of], wy[fans_of]], axis=1)])
+    fixed = np.concatenate([protected, np.zeros(len(fans_of), bool)])
+    tri_array = np.concatenate([tri_array, added_tris])
+    labels = list(kinds) + [simp.SIMPLIFIED] * k
+    alive = np.concatenate([alive, np.ones(k, dtype=bool)])
+    return (*_compacted(xy, tri_array, labels, alive, fixed, m), k)
+
+
+def _padded(groups):
+    """The pairs' polygons in one table, corners padded with -1.
+
+    ``groups`` lists (u, v, corners (P, d), gain) per polygon size.  Returns u,
+    v (P,), corners (P, D), their counts (P,) and the gains (P,).
+    """
+    groups = [g for g in groups if len(g[0])]
+    if not groups:
+        e = np.zeros(0, dtype=np.intp)
+        return e, e, np.zeros((0, 4), dtype=np.intp), e, e
+    width = max(g[2].shape[1] for g in groups)
+    u = np.concatenate([g[0] for g in groups])
+    v = np.concatenate([g[1] for g in groups])
+    corners = np.concatenate(
+        [np.pad(g[2], ((0, 0), (0, width - g[2].shape[1])), constant_values=-1) for g in groups]
+    )
+    count = np.concatenate([np.full(len(g[0]), g[2].shape[1], dtype=np.intp) for g in groups])
+    gain = np.concatenate([np.full(len(g[0]), g[3], dtype=np.intp) for g in groups])
+    return u, v, corners, count, gain
+
+
+def _links(tri_array, by_point, first, candidate):
+    """The links of the ``candidate`` points inside, as :func:`~.simplify._pair_polygons` has them.
+
+    Returns deg (n,), 0 where the link is no cycle, and link (n, MAX_STAR)
+    counter-clockwise, padded with -1.
+    """
+    n = len(first) - 1
+    counts = np.diff(first)
+    candidate = candidate & (counts >= 3) & (counts <= simp.MAX_STAR)
+    deg = np.zeros(n, dtype=np.intp)
+    link = np.full((n, simp.MAX_STAR), -1, dtype=np.intp)
+    tri_of, corner_of = by_point // 3, by_point % 3
+    for d in range(3, simp.MAX_STAR + 1):
+        vs = np.flatnonzero(candidate & (counts == d))
+        if len(vs):
+            slots = first[vs][:, None] + np.arange(d)[None, :]
+            good, _, order = simp._link_cycles(tri_array, tri_of[slots], corner_of[slots])
+            link[vs[good], :d] = order[good]
+            deg[vs[good]] = d
+    return deg, link
+
+
+def _fans(xy, tri_array, by_point, first, points, d):
+    """The fans of d triangles of ``points`` on P's boundary: (points, paths (F, d + 1)).
+
+    A fan's link is a path from a to b, counter-clockwise around its point,
+    which lies on the segment ab (the checks of :func:`~.simplify._solve_fan`).
+    """
+    slots = first[points][:, None] + np.arange(d)[None, :]
+    tk, pos = by_point[slots] // 3, by_point[slots] % 3
+    x = tri_array[tk, (pos + 1) % 3]
+    y = tri_array[tk, (pos + 2) % 3]
+    srt = np.sort(x, axis=1)
+    good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+    meets = y[:, :, None] == x[:, None, :]
+    heads = ~meets.any(axis=1)
+    good &= heads.sum(axis=1) == 1
+    rows = np.arange(len(points))
+    slot = np.zeros((len(points), d), dtype=np.intp)
+    slot[:, 0] = heads.argmax(axis=1)
+    next_slot = meets.argmax(axis=2)
+    for step in range(1, d):
+        good &= meets[rows, slot[:, step - 1]].any(axis=1)
+        slot[:, step] = next_slot[rows, slot[:, step - 1]]
+    path = np.concatenate(
+        [np.take_along_axis(x, slot, axis=1), y[rows, slot[:, -1]][:, None]], axis=1
+    )
+    srt = np.sort(path, axis=1)
+    good &= (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+    a, b = xy[path[:, 0]], xy[path[:, -1]]
+    abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    wx, wy = xy[points, 0] - a[:, 0], xy[points, 1] - a[:, 1]
+    span = abx * abx + aby * aby
+    along = abx * wx + aby * wy
+    good &= ~(np.abs(abx * wy - aby * wx) > 1e-12 * span) & (0 < along) & (along < span)
+    return points[good], path[good]
+
+
+def _boundary_pairs(deg, link, fans, dirty):
+    """Joint polygons of a point b on P's boundary and a neighbour v inside.
+
+    b's fan is the path p_0 .. p_d (``fans``: (points, paths) per size, from
+    :func:`_fans`), v = p_j for some 0 < j < d, and v's link (``deg``,
+    ``link``: :func:`_links`) runs p_j+1, b, p_j-1, l_1, .., l_m: the union of
+    their stars is the polygon p_0 .. p_j-1, l_1 .. l_m, p_j+1 .. p_d, closed
+    by the boundary segment p_d p_0 where b was.  Both may go (three triangles
+    fewer), or b go and v move (one fewer).  Pairs with a ``dirty`` point, of
+    at most :data:`~.simplify.MAX_PAIR` corners and none twice.  A list per
+    size of (b, v, corners, 3, 1): the gains of a removal and of a collapse.
+    """
+    by_size: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+    for points, path in fans:
+        d = path.shape[1] - 1
+        for j in range(1, d):
+            v = path[:, j]
+            dv = deg[v]
+            ok = (dv > 0) & (dirty[points] | dirty[v])
+            i = (link[v] == points[:, None]).argmax(axis=1)  # b's place in v's link
+            safe = np.maximum(dv, 1)
+            ok &= link[v, (i + 1) % safe] == path[:, j - 1]
+            ok &= link[v, (i - 1) % safe] == path[:, j + 1]
+            for e in np.unique(dv[ok]).tolist():
+                if d + e - 3 > simp.MAX_PAIR:
+                    continue
+                sel = np.flatnonzero(ok & (dv == e))
+                inner = link[v[sel, None], (i[sel, None] + 2 + np.arange(e - 3)[None, :]) % e]
+                corners = np.concatenate([path[sel, :j], inner, path[sel, j + 1 :]], axis=1)
+                # a corner twice: b and v have a third common neighbour, no disk
+                srt = np.sort(corners, axis=1)
+                simple = (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+                by_size.setdefault(corners.shape[1], []).append(
+                    (points[sel[simple]], v[sel[simple]], corners[simple])
+                )
+    return [
+        (*(np.concatenate([g[k] for g in parts]) for k in range(3)), 3, 1)
+        for _, parts in sorted(by_size.items())
+    ]
+
+
+def _wrapped(xy, corners, count):
+    """(P, D + 1) the corners' coordinates, q_0 again after the last (and in the padding).
+
+    So edge j runs from column j to column j + 1: a real edge for j < count,
+    a point (q_0 to q_0) after.
+    """
+    j = np.arange(corners.shape[1] + 1)[None, :]
+    cols = np.where(j < count[:, None], j, 0)
+    ext = np.concatenate([corners, corners[:, :1]], axis=1)
+    idx = np.take_along_axis(ext, cols, axis=1)
+    return xy[idx, 0], xy[idx, 1]
+
+
+def _mean(xe, count):
+    """(P,) the mean of the real corners."""
+    j = np.arange(xe.shape[1])[None, :]
+    return np.where(j < count[:, None], xe, 0.0).sum(axis=1) / count
+
+
+def _turns(xe, ye, count):
+    """The corners' turns (from edge c - 1 to edge c) as sines and cosines, and the edges.
+
+    Returns (sine, cosine) (P, D), +inf at padding; the edges (ex, ey, length)
+    and the previous edges (px, py, length) (P, D); the previous edge's index
+    (P, D).  Only + - * / and square roots, so the same bits on every CPU
+    (numpy's ``arctan2`` may differ in the last place between SIMD kinds).
+    """
+    ex, ey = np.diff(xe, axis=1), np.diff(ye, axis=1)
+    elen = np.sqrt(ex * ex + ey * ey)
+    d = ex.shape[1]
+    j = np.arange(d)[None, :]
+    prev = np.minimum(np.where(j == 0, count[:, None] - 1, j - 1), d - 1)
+    px, py = np.take_along_axis(ex, prev, axis=1), np.take_along_axis(ey, prev, axis=1)
+    plen = np.take_along_axis(elen, prev, axis=1)
+    real = j < count[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sine = np.where(real, (px * ey - py * ex) / (plen * elen), np.inf)
+        cosine = np.where(real, (px * ex + py * ey) / (plen * elen), np.inf)
+    return (sine, cosine), (ex, ey, elen), (px, py, plen), prev
+
+
+def _convex(xe, ye, count):
+    """(P,) whether no corner turns right (beyond 1e-12, the rounding of a straight angle)."""
+    (sine, cosine), *_ = _turns(xe, ye, count)
+    return ((sine >= -1e-12) & ((sine > 1e-12) | (cosine > 0))).all(axis=1)
+
+
+def _fan_score(xe, ye, ex, ey, elen, real, wx, wy, skip_a=None, skip_b=None):
+    """(S, K) the smallest cosine of the angles of the fans from candidates w.
+
+    ``xe``, ``ye`` (S, D + 1) the polygons' corners (:func:`_wrapped`),
+    ``ex``, ``ey``, ``elen`` (S, D) their edges and lengths, ``real`` (S, D)
+    which edges are, ``wx``, ``wy`` (S, K) the candidates.  The fan is
+    nonobtuse where the score is >= 0; -inf where a triangle is not
+    counter-clockwise (the cosines alone do not see which side w is on).
+    ``skip_a`` / ``skip_b`` (S, D) leave out the angles at the start / end of
+    edges (those that the caller keeps fixed).  The hot loop of the search:
+    few operations, in place.
+    """
+    ex, ey, elen = ex[:, None, :], ey[:, None, :], elen[:, None, :]
+    ax = wx[:, :, None] - xe[:, None, :]  # w - q_j
+    ay = wy[:, :, None] - ye[:, None, :]
+    rr = ax * ax
+    rr += ay * ay
+    r = np.sqrt(rr)
+    ra, rb, rra = r[:, :, :-1], r[:, :, 1:], rr[:, :, :-1]
+    ax, ay = ax[:, :, :-1], ay[:, :, :-1]
+    dot = ex * ax  # (b - a) . (w - a)
+    dot += ey * ay
+    cross = ex * ay
+    cross -= ey * ax
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # the cosines at a, at b and at w
+        at_a = dot / (elen * ra)
+        at_b = elen * elen - dot
+        at_b /= elen * rb
+        at_w = rra - dot
+        at_w /= ra * rb
+    if skip_a is not None:
+        np.copyto(at_a, np.inf, where=skip_a[:, None, :])
+        np.copyto(at_b, np.inf, where=skip_b[:, None, :])
+    np.minimum(at_a, at_b, out=at_a)
+    np.minimum(at_a, at_w, out=at_a)
+    # (w on a corner or a padding edge gives 0 / 0, and a cross of 0)
+    np.copyto(at_a, -np.inf, where=~(cross > 0))
+    np.copyto(at_a, np.inf, where=~real[:, None, :])
+    return at_a.min(axis=2)
+
+
+def _slivers(xe, ye, count, wx, wy):
+    """(S,) whether a triangle of the fan from w has an angle whose sine is below MIN_SINE."""
+    ex, ey = np.diff(xe, axis=1), np.diff(ye, axis=1)
+    elen = np.sqrt(ex * ex + ey * ey)
+    ax, ay = wx[:, None] - xe, wy[:, None] - ye
+    r = np.sqrt(ax * ax + ay * ay)
+    ra, rb = r[:, :-1], r[:, 1:]
+    cross = ex * ay[:, :-1] - ey * ax[:, :-1]
+    thin = cross <= MIN_SINE * np.maximum(elen * np.maximum(ra, rb), ra * rb)
+    return (thin & (np.arange(ex.shape[1])[None, :] < count[:, None])).any(axis=1)
+
+
+def _maximise(evaluate, start, h, directions, good):
+    """Pattern search for many problems at once: the best of ``pos + h * directions``.
+
+    ``evaluate(rows, candidates)`` scores (A, K, dim) candidates of the
+    problems ``rows``; ``start`` (S, dim), ``h`` (S,) the first step, halved
+    after a step that finds nothing better.  A problem stops once its score
+    reaches ``good``.  Returns (positions, scores).
+    """
+    pos = start.copy()
+    best = evaluate(np.arange(len(pos)), pos[:, None, :])[:, 0]
+    h = h.copy()
+    active = np.flatnonzero(best < good)
+    for step in range(1, STEPS + 1):
+        if not len(active):
+            break
+        cand = pos[active, None, :] + h[active, None, None] * directions[None, :, :]
+        m = evaluate(active, cand)
+        k = m.argmax(axis=1)
+        got = m[np.arange(len(active)), k]
+        better = got > best[active]
+        up = active[better]
+        pos[up] = cand[better, k[better]]
+        best[up] = got[better]
+        h[active[~better]] *= 0.5
+        score = best[active]
+        # a problem far from a nonobtuse fan after a few steps hardly ever gets there
+        lost = (score < -HOPELESS / step) & (step >= 4)
+        active = active[(score < good) & ~lost]
+    return pos, best
+
+
+#: the directions of the search in the plane, and on a line
+_PLANE = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)], float)
+_LINE = np.array([(1.0,), (-1.0,)])
+
+
+def _centres(xe, ye, count, seeds_x, seeds_y):
+    """:func:`_centres_of` in buckets of polygons of similar sizes (less padding)."""
+    wx, wy = np.zeros(len(xe)), np.zeros(len(xe))
+    score = np.full(len(xe), -np.inf)
+    # (buckets only pay off for many polygons: numpy's fixed costs)
+    for lo, hi in BUCKETS if len(xe) > 1000 else ((0, 10**9),):
+        sel = np.flatnonzero((count >= lo) & (count <= hi))
+        if len(sel):
+            w = min(hi, xe.shape[1] - 1)
+            wx[sel], wy[sel], score[sel] = _centres_of(
+                xe[sel, : w + 1], ye[sel, : w + 1], count[sel], seeds_x[sel], seeds_y[sel]
+            )
+    return wx, wy, score
+
+
+def _centres_of(xe, ye, count, seeds_x, seeds_y):
+    """New points w for convex polygons (S, D + 1) (:func:`_wrapped`): (wx, wy, score).
+
+    The score is :func:`_fan_score`'s (>= 0: a nonobtuse fan, up to the final
+    test); -inf where no point was found.  See the module docstring for the
+    three cases: no tight corner (in the plane from the best seed), one (on
+    its bisector), two or more (the bisectors' crossing).
+    """
+    s = len(xe)
+    (sine, cosine), (ex, ey, elen), (px, py, plen), prev = _turns(xe, ye, count)
+    real = np.isfinite(sine)
+    tight = real & (sine < TIGHT) & (cosine > 0)
+    n_tight = tight.sum(axis=1)
+    wx, wy = np.zeros(s), np.zeros(s)
+    score = np.full(s, -np.inf)
+    size = np.maximum(xe.max(axis=1) - xe.min(axis=1), ye.max(axis=1) - ye.min(axis=1))
+    # the inward bisector at every corner: the left normal of the sum of the unit edges
+    # in and out (the difference of the unit vectors to the next and the previous
+    # corner), well defined at a straight angle too
+    with np.errstate(divide="ignore", invalid="ignore"):
+        nx = ex / elen + px / plen
+        ny = ey / elen + py / plen
+        blen = np.sqrt(nx * nx + ny * ny)
+        bx, by = -ny / blen, nx / blen
+    free = np.flatnonzero(n_tight == 0)
+    if len(free):
+        a = (xe[free], ye[free], ex[free], ey[free], elen[free], real[free])
+
+        def plane(rows, cand):
+            return _fan_score(*(t[rows] for t in a), cand[:, :, 0], cand[:, :, 1])
+
+        sx, sy = seeds_x[free], seeds_y[free]
+        k = _fan_score(*a, sx, sy).argmax(axis=1)
+        rows = np.arange(len(free))
+        start = np.stack([sx[rows, k], sy[rows, k]], axis=1)
+        pos, best = _maximise(plane, start, 0.25 * size[free], _PLANE, GOOD)
+        wx[free], wy[free], score[free] = pos[:, 0], pos[:, 1], best
+    line = np.flatnonzero(n_tight == 1)
+    if len(line):
+        rows = np.arange(len(line))
+        c = tight[line].argmax(axis=1)
+        qx, qy, dx, dy = xe[line, c], ye[line, c], bx[line, c], by[line, c]
+        # both angles at c stay half of c's on its bisector: left out of the score
+        skip_a = np.zeros(tight[line].shape, bool)
+        skip_a[rows, c] = True
+        skip_b = np.zeros_like(skip_a)
+        skip_b[rows, prev[line, c]] = True
+        a = (xe[line], ye[line], ex[line], ey[line], elen[line], real[line])
+
+        def along(rows, cand):
+            cx = qx[rows, None] + cand[:, :, 0] * dx[rows, None]
+            cy = qy[rows, None] + cand[:, :, 0] * dy[rows, None]
+            return _fan_score(*(t[rows] for t in a), cx, cy, skip_a[rows], skip_b[rows])
+
+        t0 = size[line][:, None] * (np.arange(8) + 0.5)[None, :] / 8
+        k = along(rows, t0[:, :, None]).argmax(axis=1)
+        pos, best = _maximise(along, t0[rows, k][:, None], size[line] / 16, _LINE, GOOD)
+        wx[line], wy[line], score[line] = qx + pos[:, 0] * dx, qy + pos[:, 0] * dy, best
+    cross = np.flatnonzero(n_tight >= 2)
+    if len(cross):
+        order = np.argsort(~tight[cross], axis=1, kind="stable")
+        c1, c2 = order[:, 0], order[:, 1]
+        q1x, q1y, q2x, q2y = xe[cross, c1], ye[cross, c1], xe[cross, c2], ye[cross, c2]
+        d1x, d1y, d2x, d2y = bx[cross, c1], by[cross, c1], bx[cross, c2], by[cross, c2]
+        # q1 + t1 d1 = q2 + t2 d2, by Cramer's rule
+        det = d2x * d1y - d1x * d2y
+        rx, ry = q2x - q1x, q2y - q1y
+        apart = np.abs(det) > 1e-9
+        det = np.where(apart, det, 1.0)
+        t1 = (d2x * ry - d2y * rx) / det
+        t2 = (d1x * ry - d1y * rx) / det
+        ok = apart & (t1 > 0) & (t2 > 0)
+        wx[cross] = np.where(ok, q1x + t1 * d1x, 0.0)
+        wy[cross] = np.where(ok, q1y + t1 * d1y, 0.0)
+        score[cross] = np.where(ok, 0.0, -np.inf)
+    return wx, wy, score
+
+
+def _fan_ok(xe, ye, count, wx, wy):
+    """(S,) whether the fans from w pass simplify's test of its triangles, and have no sliver.
+
+    :func:`~.simplify._shapely` (counter-clockwise, not obtuse beyond the
+    capped rounding slack) on the fan's triangles, polygons of one size together.
+    """
+    ok = np.zeros(len(xe), bool)
+    for d in np.unique(count).tolist():
+        sel = np.flatnonzero(count == d)
+        fx = np.concatenate([xe[sel, :d], wx[sel, None]], axis=1)
+        fy = np.concatenate([ye[sel, :d], wy[sel, None]], axis=1)
+        fan = np.array([(i, (i + 1) % d, d) for i in range(d)], dtype=np.intp)
+        ok[sel] = simp._shapely(fx, fy, fan).all(axis=1)
+    return ok & ~_slivers(xe, ye, count, wx, wy)
+
+
+def _compacted(points, triangles, labels, alive, protected, m):
+    """The mesh of the ``alive`` triangles, without the points that no triangle uses.
+
+    ``triangles`` (M', 3) the mesh's m triangles followed by the new ones,
+    ``labels`` their kinds, ``alive`` (M',) which stay.  Returns (points,
+    triangles, kinds, kept-points mask, touched): the kept points keep their
+    order, the triangles too (so the new ones come last), and ``touched``
+    marks the kept points whose star has changed (the corners of new
+    triangles).
+    """
+    keep = np.flatnonzero(np.asarray(alive, dtype=bool))
+    kept = triangles[keep]
+    used = np.zeros(len(points), bool)
+    used[kept.ravel()] = True
+    used |= protected
+    touched = np.zeros(len(points), bool)
+    touched[kept[keep >= m].ravel()] = True
+    new_index = np.cumsum(used) - 1
+    return (
+        points[used],
+        new_index[kept].astype(np.int64),
+        np.array([labels[k] for k in keep.tolist()], dtype=object),
+        used,
+        touched[used],
+    )
