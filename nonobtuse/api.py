@@ -12,7 +12,7 @@ from .packing import pack
 from .triangulation import assemble
 
 
-def triangulate(region, *, points=None, recorder=None, simplify=True, collapse=False):
+def triangulate(region, *, points=None, recorder=None, simplify=True, collapse=True):
     """Nonobtuse triangulation of a polygonal region with O(n) triangles.
 
     The algorithm of Bern, Mitchell and Ruppert: stage 1 packs the region with
@@ -29,15 +29,15 @@ def triangulate(region, *, points=None, recorder=None, simplify=True, collapse=F
     points : optional extra point holes (isolated interior points that must be
         mesh vertices), added to the region's own.
     recorder : optional event recorder (see :mod:`nonobtuse.frames`).
-    simplify : remove the Steiner points whose stars can be retriangulated
-        without them, nonobtuse (:mod:`nonobtuse.triangulation.simplify`);
-        about a quarter fewer triangles.  The mesh before that step is kept in
-        ``Triangulation.assembled``.
-    collapse : after simplifying, also replace pairs of adjacent Steiner
-        points by one new point whose fan is nonobtuse, in rounds
-        (:mod:`nonobtuse.triangulation.collapse`): CG:SHOP median 20.6 -> 7.3
-        triangles per vertex.  Off by default until it has been measured at
-        scale (it moves points, so the mesh is no longer the constructions').
+    simplify : remove Steiner points where the mesh stays nonobtuse; the mesh
+        before that step is kept in ``Triangulation.assembled``.
+    collapse : how, when ``simplify``: by :mod:`nonobtuse.triangulation.collapse`
+        (the default), rounds that remove single Steiner points and pairs and
+        replace pairs of adjacent ones by one new point whose fan is nonobtuse
+        (CG:SHOP median 20.6 -> 6.8 triangles per vertex; the moved points are
+        no longer the constructions' own), or, with ``collapse=False``, by
+        :mod:`nonobtuse.triangulation.simplify` alone, which only removes
+        points (about a quarter fewer triangles).
 
     Returns
     -------
@@ -107,14 +107,15 @@ def _triangulate(reg, recorder, simplify, collapse):
             recorder.emit(StageStarted("simplification"))
         protected = np.zeros(len(pts), bool)
         protected[: reg.n_vertices + len(reg.points)] = True
-        pts, tris, kinds = remove_steiner_points(pts, tris, kinds, protected)
         if collapse:
-            # then pairs of Steiner points collapsed into one; simplify kept the
-            # protected points first, in order
+            # collapse's rounds include every removal simplify makes: run on
+            # the assembled mesh it ends smaller and sooner than after simplify
+            # (CG:SHOP median 6.75 against 7.30 triangles per vertex, 18 % less CPU)
             from .triangulation.collapse import collapse as collapse_pairs
 
-            kept = np.arange(len(pts)) < protected.sum()
-            pts, tris, kinds = collapse_pairs(pts, tris, kinds, kept)
+            pts, tris, kinds = collapse_pairs(pts, tris, kinds, protected)
+        else:
+            pts, tris, kinds = remove_steiner_points(pts, tris, kinds, protected)
         if recorder is not None:
             recorder.emit(
                 MeshSimplified(len(assembled[0]) - len(pts), len(assembled[1]) - len(tris))

@@ -221,9 +221,14 @@ def test_verify_accepts_good_and_rejects_broken(tmp_path, capsys):
     assert code == 1 and "INVALID" in out
 
     # a moved Steiner point: still a triangulation, but with obtuse angles
+    # (the Steiner corner with the largest angle, moved halfway to the
+    # opposite side's midpoint, makes that angle obtuse)
     pts = tri.points.copy()
-    k = len(region.outer) + 5
-    pts[k] += 1e-3 * (pts[tri.triangles[0]].mean(axis=0) - pts[k])
+    angles = np.where(tri.triangles >= len(region.outer), tri.angles(), -1.0)
+    t, c = np.unravel_index(np.argmax(angles), angles.shape)
+    k = tri.triangles[t, c]
+    opposite = pts[np.delete(tri.triangles[t], c)].mean(axis=0)
+    pts[k] += 0.5 * (opposite - pts[k])
     tris = tri.triangles
     moved = tmp_path / "moved.json"
     write_mesh((pts, tris), moved)

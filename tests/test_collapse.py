@@ -143,17 +143,24 @@ def test_no_new_point_where_the_perpendiculars_meet_outside():
     assert ok and wx == 1.0 and np.isclose(np.hypot(wx, wy), np.hypot(wx - c[0], wy - c[1]))
 
 
-def mesh_of(region):
-    """The simplified mesh of ``region`` as triangulate passes it to collapse."""
+def assembled_of(region):
+    """The mesh of ``region`` as stage 2 assembles it, which triangulate passes to collapse."""
     mesh = nonobtuse.triangulate(region, simplify=False)
     protected = np.zeros(mesh.n_points, bool)
     protected[: region.n_vertices + len(region.points)] = True
-    points, triangles, kinds = simp.simplify(mesh.points, mesh.triangles, mesh.kinds, protected)
+    return (mesh.points, mesh.triangles, mesh.kinds), protected
+
+
+def mesh_of(region):
+    """The simplified mesh of ``region`` (collapse takes any nonobtuse mesh)."""
+    (points, triangles, kinds), protected = assembled_of(region)
+    points, triangles, kinds = simp.simplify(points, triangles, kinds, protected)
     return (points, triangles, kinds), np.arange(len(points)) < protected.sum()
 
 
+@pytest.mark.parametrize("source", ["assembled", "simplified"])
 @pytest.mark.parametrize("shape", ["comb", "star", "five_holes", "point_holes", "offset_1e6"])
-def test_collapse_keeps_meshes_valid_and_removes_many_triangles(shape):
+def test_collapse_keeps_meshes_valid_and_removes_many_triangles(shape, source):
     region = {
         "comb": shapes.comb,
         "star": lambda: shapes.star(3, 24),
@@ -161,10 +168,10 @@ def test_collapse_keeps_meshes_valid_and_removes_many_triangles(shape):
         "point_holes": shapes.point_holes,
         "offset_1e6": shapes.offset_1e6,
     }[shape]()
-    given, protected = mesh_of(region)
+    given, protected = (assembled_of if source == "assembled" else mesh_of)(region)
     after = col.collapse(*given, protected)
     check_mesh(region, given, after, protected)
-    # a third of simplify's triangles go, at least (about half on these shapes)
+    # a third of the triangles go, at least (about half of simplify's on these shapes)
     assert len(after[1]) < 2 / 3 * len(given[1])
     # same input, same output
     again = col.collapse(*given, protected)
@@ -181,10 +188,11 @@ def test_collapse_on_random_regions(region):
     assert len(after[1]) <= len(given[1])
 
 
-def test_triangulate_collapses_after_simplifying():
+def test_triangulate_collapses_the_assembled_mesh():
     region = shapes.five_holes()
-    mesh = nonobtuse.triangulate(region, collapse=True)
-    given, protected = mesh_of(region)
+    mesh = nonobtuse.triangulate(region)
+    assert mesh.verify().ok()
+    given, protected = assembled_of(region)
     points, triangles, kinds = col.collapse(*given, protected)
     assert mesh.points.tobytes() == points.tobytes()
     assert np.array_equal(mesh.triangles, triangles) and list(mesh.kinds) == list(kinds)

@@ -43,10 +43,10 @@ CASES = {
 
 #: (triangles, digest of the combinatorics) per case
 PINS: dict[str, tuple[int, str]] = {
-    "holes-10-s0": (1857, "922d86cd3d4faa48"),
-    "simple-300-s0": (7082, "b35f34117f42cc6e"),
-    "simple-300-s1": (6882, "cffeaded72747475"),
-    "star-300-s2": (6662, "a7aaa11691cf286d"),
+    "holes-10-s0": (515, "7b2a4b15b753604f"),
+    "simple-300-s0": (1946, "72ee490ae4049912"),
+    "simple-300-s1": (1907, "ac1e6339326d80f2"),
+    "star-300-s2": (1701, "3271d529c0b285b8"),
 }
 
 

@@ -106,7 +106,8 @@ def test_big_mesh_draws():
     a = np.linspace(0, 2 * np.pi, 700, endpoint=False)
     r = 10 + 1.5 * np.sin(7 * a) + 0.8 * np.cos(13 * a + 0.3)
     ring = np.round(np.column_stack([r * np.cos(a), r * np.sin(a)]), 3)
-    tri = certified(nonobtuse.triangulate(ring))
+    # (the mesh as assembled: simplification and collapse leave a quarter)
+    tri = certified(nonobtuse.triangulate(ring, simplify=False))
     assert tri.n_triangles >= 10_000
     img = image(plotting.png_bytes(tri, color_by="construction"))
     assert img.std() > 0

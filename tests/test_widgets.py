@@ -34,9 +34,19 @@ def text(html: str) -> str:
     return re.sub(r"<[^>]+>", " ", html).replace("&nbsp;", " ")
 
 
+def certified(history):
+    """The history, once its mesh has passed the exact verifier."""
+    tri = history.triangulation
+    cert = nonobtuse.verify(tri.region, tri.points, tri.triangles)
+    assert cert.valid and cert.ok(), cert.summary()
+    return history
+
+
 @pytest.fixture()
 def explorer():
-    return Explorer(example="square")
+    ex = Explorer(example="square")
+    certified(ex.history)
+    return ex
 
 
 def test_starts_at_step_zero_of_the_example(explorer):
@@ -157,7 +167,7 @@ def test_region_chooser_jumps_highlights_and_names_the_lemma(explorer):
 
 
 def test_region_table_matches_the_history():
-    h = nonobtuse.steps(examples.get("holes"))
+    h = certified(nonobtuse.steps(examples.get("holes")))
     t = RegionTable.from_history(h)
     assert len(t) == h.n_regions
     for rid in range(len(t)):
@@ -190,7 +200,7 @@ def test_example_dropdown_rebuilds_the_history(explorer):
 
 
 def test_a_given_history_and_an_uploaded_file():
-    h = nonobtuse.steps(examples.get("star"))
+    h = certified(nonobtuse.steps(examples.get("star")))
     ex = Explorer(h)
     assert ex.history is h
     assert ex.example.value == ""  # "(your region)"
@@ -271,7 +281,8 @@ def test_step_redraw_of_a_1000_vertex_region():
 
     region = comb(teeth=250, depth=3.0)
     assert region.n_vertices == 1000
-    h = nonobtuse.steps(region)
+    # the mesh as assembled (simplification and collapse leave a quarter of it)
+    h = certified(nonobtuse.steps(region, simplify=False))
     assert h.triangulation.n_triangles > 10000  # a large mesh: the point of the test
     renderer = StepRenderer(h)
     table = RegionTable.from_history(h)

@@ -2,8 +2,12 @@
 
 :mod:`.simplify` removes a Steiner point when the polygon of its star (or of
 the joint star of two points inside) has a nonobtuse triangulation by
-diagonals.  This pass adds two kinds of move and runs all of them in rounds,
-with numpy over every candidate of a round at once (:func:`_collapse_round`):
+diagonals.  This pass makes the same removals, adds collapses, and runs all
+of them in rounds, with numpy over every candidate of a round at once
+(:func:`_collapse_round`).  :func:`nonobtuse.triangulate` runs it on the
+mesh as stage 2 assembled it, without simplify first: on the CG:SHOP
+instances that ends smaller (median 6.75 triangles per vertex against 7.30
+after simplify) and takes 18 % less CPU.
 
 * Collapses.  Two adjacent points u and v inside P are replaced by one new
   point w inside their joint polygon Q (the union of their stars,
@@ -22,7 +26,7 @@ others with the same boundary, so the mesh stays conforming.  The next round
 looks only at the points whose stars have changed (the others would fail as
 they did), until none moves.  Collapses free many neighbours, which let more
 pairs collapse: on the CG:SHOP instances the median falls from about 20.6 to
-about 7.3 triangles per input vertex.
+about 6.75 triangles per input vertex.
 
 Where w may go.  A fan triangle (w, a, b) on the edge ab of Q is nonobtuse
 when w lies in the strip over ab (the angles at a and b, linear conditions),
