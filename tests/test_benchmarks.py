@@ -63,6 +63,9 @@ def test_bench_size_quick(capsys):
     assert 5 <= len(instances) <= 8
     assert {r["category"] for r in instances} == {"ortho", "simple-polygon", "point-set"}
     assert all(r["ratio"] >= 1 for r in instances)  # never below the best known
+    assert all(r["valid"] and r["ok"] for r in instances)
+    # issue 3's target (median <= 15 triangles per vertex), on the quick instances
+    assert sorted(r["triangles_per_vertex"] for r in instances)[len(instances) // 2] <= 15
     examples = [r["label"] for r in rows if r["category"] == "example"]
     assert examples == nonobtuse.examples.names()
 

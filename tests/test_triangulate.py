@@ -52,9 +52,10 @@ def test_named_shapes(name):
     "uid, region", list(cgshop_instances()), ids=lambda v: v if isinstance(v, str) else ""
 )
 def test_cgshop_instances(uid, region):
-    # within the issue's 40 triangles per vertex in every category (about 23 in
-    # the median, 29 at most; point holes mostly join by tangency, two sides each)
-    mesh, cert = check(region, per_vertex=40.0)
+    # issue 3 asks for 40 triangles per vertex at most and a median of 15; stage 2
+    # builds about 21 in the median (29 at most), the collapse pass leaves 6.75
+    # in the median and 11.1 at most, so every instance stays under 15
+    mesh, cert = check(region, per_vertex=15.0)
     assert cert.max_angle_excess <= ANGLE_TOL
 
 
