@@ -10,22 +10,25 @@ from __future__ import annotations
 import heapq
 import math
 from collections import deque
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from ..errors import ConstructionError
 from ..frames.events import DiskPlaced, RegionClosed, RegionCreated, StageStarted
-from ..geometry.constructions import point_on_segment, tangency_point_circles
-from .arcpolygon import Side, SideArrays, arc_polygon_area, cw_angle, split_side
+from ..geometry.constructions import point_on_segment
+from .arcpolygon import Side, SideArrays, arc_polygon_area, split_side
 from .corners import (
     CONVEX,
     REFLEX,
     STRAIGHT,
     CornerFamilies,
+    clockwise_sweeps,
     corner_radii,
+    directions,
     point_hole_radii,
+    points_on_edges,
     shared_corner_disks,
     shrink_overlaps,
     tighten_edges,
@@ -212,18 +215,25 @@ class _Builder:
         return tuple(self.disk_array[side.disk, :2]) if side.disk is not None else None
 
 
-def _sweep(o, s, e, expected):
-    """Clockwise sweep from s to e around o, disambiguated by its expected value."""
-    a = cw_angle(o, s, e)
-    if a - expected > math.pi:
-        a -= TWO_PI
-    elif expected - a > math.pi:
-        a += TWO_PI
-    return min(max(a, 0.0), TWO_PI)
+#: code of a vertex in :func:`_corners` beyond the corner kinds: the first and
+#: the second vertex of an edge whose two corners share one disk
+_SHARED, _ABSORBED = 3, 4
 
 
 def _corners(b: _Builder):
-    """Corner disks; returns (big-region rings, corner regions)."""
+    """Corner disks; returns (big-region rings, corner regions, edge regions).
+
+    The radii come from :mod:`.corners`.  The disks, tangency points and arc
+    sweeps of all vertices are then computed as arrays, with the same floating
+    point operations as the scalar constructions (``point_on_segment``,
+    ``cw_angle``: see :func:`.corners.points_on_edges`), so that the packing is
+    bit-identical to one built vertex by vertex; only the Side objects are made
+    one at a time.  Per vertex: a convex corner has one disk tangent to both
+    edges, a reflex corner two disks touching on the bisector, a 180-degree
+    corner one disk tangent at the vertex (no corner region), and the two
+    convex corners of a short edge may share one disk (paper Section 3, Fig. 2;
+    :func:`.corners.shared_corner_disks`).
+    """
     verts = b.verts
     fam = CornerFamilies(verts, verts[b.prev_v], verts[b.next_v])
     vertex_edges = np.column_stack((b.prev_v, np.arange(len(verts))))
@@ -237,183 +247,263 @@ def _corners(b: _Builder):
         touching = _still_touching(verts, fam, radii, touching, b.next_v)
     shared = np.zeros(len(verts))
     if b.tighten:
-        radii, shared = shared_corner_disks(
-            verts, fam, radii, touching, b.next_v, b.prev_v, points
-        )
+        radii, shared = shared_corner_disks(verts, fam, radii, touching, b.next_v, b.prev_v, points)
     b.shared_edges = int(np.count_nonzero(shared))
     absorbed = np.zeros(len(verts), bool)
     absorbed[b.next_v[shared > 0]] = True
     if not np.all((radii > 0) | absorbed):
         bad = int(np.argmin(np.where(absorbed, np.inf, radii)))
         raise ConstructionError(f"corner disk at vertex {bad} has no room")
-    # arcs and tangency points around every vertex
+    prev_v, next_v = b.prev_v, b.next_v
+    sh = shared > 0
+    code = np.where(sh, _SHARED, np.where(absorbed, _ABSORBED, fam.kind))
+    # the radius of each vertex's first disk: the shared disk at the first
+    # vertex of a shared edge
+    r1 = np.where(sh, shared, radii)
+    c1 = verts + r1[:, None] * fam.a1
+    c2 = verts + radii[:, None] * fam.a2
+    first = _place_corner_disks(b, code, c1, c2, r1, radii)
+    # tangency points on the incoming and the outgoing edge (for a shared disk
+    # the one on the shared edge), on the bisector of a reflex corner, and on
+    # the far edge of a shared disk
+    p_in = points_on_edges(b.edge_start[prev_v], b.edge_end[prev_v], verts + r1[:, None] * fam.g_in)
+    p_out = points_on_edges(b.edge_start, b.edge_end, verts + r1[:, None] * fam.g_out)
+    p_mid = verts + radii[:, None] * fam.g_mid
+    p_far = points_on_edges(
+        b.edge_start[next_v],
+        b.edge_end[next_v],
+        verts[next_v] + shared[:, None] * fam.g_out[next_v],
+    )
+    straight = code == STRAIGHT
+    t_in_xy = np.where(straight[:, None], verts, p_in)
+    t_out_xy = np.where(straight[:, None], verts, np.where(sh[:, None], p_far, p_out))
+    ab = np.nonzero(absorbed)[0]
+    t_in_xy[ab] = p_out[prev_v[ab]]
+    t_out_xy[ab] = p_far[prev_v[ab]]
+    sweeps = _corner_sweeps(code, fam, prev_v, next_v, c1, c2, p_in, p_out, p_mid, p_far)
+    s_idx = np.nonzero(sh)[0]
+    # what the shared disk leaves to the edge's second vertex
+    centres = _pairs(c1[s_idx])
+    info = zip(
+        first[s_idx].tolist(), centres, _pairs(p_out[s_idx]), _pairs(p_far[s_idx]), strict=True
+    )
+    b.shared_info.update(zip(next_v[s_idx].tolist(), info, strict=True))
+    vl = _pairs(verts)
+    t_in = _pairs(t_in_xy)
+    t_out = _pairs(t_out_xy)
+    tm = _pairs(p_mid)
+    tk = _pairs(p_out)  # a shared disk's point on the shared edge
+    around_1, around_2, region_1, region_2 = (s.tolist() for s in sweeps)
     around: list[list[Side]] = []
-    t_in: list[tuple[float, float]] = []
-    t_out: list[tuple[float, float]] = []
     corner_regions: list[tuple[int, tuple[Side, ...]]] = []
-    for i in range(len(verts)):
-        v = (float(verts[i, 0]), float(verts[i, 1]))
-        r = radii[i]
-        e_in, e_out = int(b.prev_v[i]), i
-        kind = fam.kind[i]
-        th = fam.theta[i]
-        if shared[i] > 0 or absorbed[i]:
-            _shared_corner(b, fam, i, shared, around, t_in, t_out, corner_regions)
-            continue
-        if kind == STRAIGHT:
-            c = verts[i] + r * fam.a1[i]
-            k = b.add_disk(c[0], c[1], r, "corner", (f"vertex {i}",))
+    sides: tuple[Side, ...]
+    rows = zip(code.tolist(), first.tolist(), prev_v.tolist(), strict=True)
+    for i, (c, k, e_in) in enumerate(rows):
+        v = vl[i]
+        if c == STRAIGHT:
             around.append([Side(k, -1, v, v, TWO_PI)])
-            t_in.append(v)
-            t_out.append(v)
             continue
-        ti = b.edge_point(e_in, verts[i] + r * fam.g_in[i])
-        to = b.edge_point(e_out, verts[i] + r * fam.g_out[i])
-        t_in.append(ti)
-        t_out.append(to)
-        if kind == CONVEX:
-            c = verts[i] + r * fam.a1[i]
-            k = b.add_disk(c[0], c[1], r, "corner", (f"edge {e_in}", f"edge {e_out}"))
-            o = (c[0], c[1])
-            around.append([Side(k, -1, ti, to, _sweep(o, ti, to, math.pi + th))])
-            corner_regions.append(
-                (
-                    i,
-                    (
-                        Side(None, e_out, v, to),
-                        Side(k, -1, to, ti, _sweep(o, to, ti, math.pi - th)),
-                        Side(None, e_in, ti, v),
-                    ),
-                )
+        ti, to = t_in[i], t_out[i]
+        if c == CONVEX:
+            around.append([Side(k, -1, ti, to, around_1[i])])
+            sides = (
+                Side(None, i, v, to),
+                Side(k, -1, to, ti, region_1[i]),
+                Side(None, e_in, ti, v),
             )
+        elif c == REFLEX:
+            t = tm[i]
+            around.append([Side(k, -1, ti, t, around_1[i]), Side(k + 1, -1, t, to, around_2[i])])
+            sides = (
+                Side(None, i, v, to),
+                Side(k + 1, -1, to, t, region_2[i]),
+                Side(k, -1, t, ti, region_1[i]),
+                Side(None, e_in, ti, v),
+            )
+        elif c == _SHARED:
+            # the first vertex of the edge gets the corner region on its start
+            around.append([Side(k, -1, ti, to, around_1[i])])
+            t = tk[i]
+            sides = (Side(None, i, v, t), Side(k, -1, t, ti, region_1[i]), Side(None, e_in, ti, v))
         else:
-            c1 = verts[i] + r * fam.a1[i]
-            c2 = verts[i] + r * fam.a2[i]
-            tm = verts[i] + r * fam.g_mid[i]
-            tm = (float(tm[0]), float(tm[1]))
-            k1 = b.add_disk(c1[0], c1[1], r, "reflex", (f"edge {e_in}", f"bisector at vertex {i}"))
-            k2 = b.add_disk(c2[0], c2[1], r, "reflex", (f"edge {e_out}", f"bisector at vertex {i}"))
-            o1, o2 = (c1[0], c1[1]), (c2[0], c2[1])
-            half = 0.5 * th
-            around.append(
-                [
-                    Side(k1, -1, ti, tm, _sweep(o1, ti, tm, math.pi + half)),
-                    Side(k2, -1, tm, to, _sweep(o2, tm, to, math.pi + half)),
-                ]
+            # the second vertex has no disk and no arc in A, only the region on the edge's end
+            around.append([])
+            sides = (
+                Side(None, i, v, to),
+                Side(k, -1, to, ti, region_1[i]),
+                Side(None, e_in, ti, v),
             )
-            corner_regions.append(
-                (
-                    i,
-                    (
-                        Side(None, e_out, v, to),
-                        Side(k2, -1, to, tm, _sweep(o2, to, tm, math.pi - half)),
-                        Side(k1, -1, tm, ti, _sweep(o1, tm, ti, math.pi - half)),
-                        Side(None, e_in, ti, v),
-                    ),
-                )
-            )
-    _fill_absorbed(b, fam, absorbed, t_in, t_out, corner_regions)
-    # where the disks at both ends of an edge touch, the straight side between
-    # them becomes a small three-sided region of its own
-    edge_regions = []
-    for i in np.nonzero(touching)[0].tolist():
-        j = int(b.next_v[i])
-        d_i, d_j = around[i][-1], around[j][0]
-        o_i, o_j = b.centre(d_i), b.centre(d_j)
-        r_i, r_j = b.disk_array[d_i.disk, 2], b.disk_array[d_j.disk, 2]
-        tau = tangency_point_circles(o_i, r_i, o_j, r_j)
-        cut_i = cw_angle(o_i, tau, t_out[i])
-        cut_j = cw_angle(o_j, t_in[j], tau)
-        around[i][-1] = replace(d_i, end=tau, sweep=d_i.sweep - cut_i)
-        d_j = around[j][0]
-        around[j][0] = replace(d_j, start=tau, sweep=d_j.sweep - cut_j)
-        edge_regions.append(
-            (
-                Side(None, int(i), t_out[i], t_in[j]),
-                Side(d_j.disk, -1, t_in[j], tau, cut_j),
-                Side(d_i.disk, -1, tau, t_out[i], cut_i),
-            )
-        )
+        corner_regions.append((i, sides))
+    edge_regions = _touching_edge_regions(
+        b, touching, code, first, t_in_xy, t_out_xy, around, t_in, t_out
+    )
     rings = []
+    open_edge = (~touching & ~sh).tolist()
+    nxt = next_v.tolist()
     for a, z in b.ring_slices:
         ring: list[Side] = []
         for i in range(a, z):
             ring.extend(around[i])
-            if not touching[i] and not shared[i] > 0:
-                ring.append(Side(None, i, t_out[i], t_in[int(b.next_v[i])]))
+            if open_edge[i]:
+                ring.append(Side(None, i, t_out[i], t_in[nxt[i]]))
         rings.append(ring)
     return rings, corner_regions, edge_regions
 
 
-def _shared_corner(b: _Builder, fam, i, shared, around, t_in, t_out, corner_regions):
-    """Vertex i's part of a disk shared by the two corners of an edge.
+def _pairs(xy) -> list[tuple[float, float]]:
+    """The rows of an (m, 2) array as tuples of Python floats."""
+    return list(zip(xy[:, 0].tolist(), xy[:, 1].tolist(), strict=True))
 
-    The disk is placed with the edge's first vertex, which gets the corner
-    region on the edge's start; the second vertex gets the one on its end,
-    and the disk's arc in A runs from the tangency point on the first vertex's
-    incoming edge to the one on the second vertex's outgoing edge.
+
+def _place_corner_disks(b: _Builder, code, c1, c2, r1, radii):
+    """Add the corner disks of all vertices to ``b`` in vertex order; returns each one's first.
+
+    The same disks, kinds, buffer and events as ``b.add_disk`` one by one: one
+    disk per vertex (centre ``c1``, radius ``r1``), a second at a reflex corner
+    (``c2``, ``radii``), none at the second vertex of a shared disk (its first
+    entry is that of the shared disk).
     """
-    verts = b.verts
-    v = (float(verts[i, 0]), float(verts[i, 1]))
-    e_in, e_out = int(b.prev_v[i]), i
-    if shared[i] > 0:
-        r = float(shared[i])
-        j = int(b.next_v[i])
-        c = verts[i] + r * fam.a1[i]
-        k = b.add_disk(c[0], c[1], r, "corner", (f"edge {e_in}", f"edge {i}", f"edge {j}"))
-        o = (float(c[0]), float(c[1]))
-        ti = b.edge_point(e_in, verts[i] + r * fam.g_in[i])
-        tm = b.edge_point(i, verts[i] + r * fam.g_out[i])
-        tj = b.edge_point(j, verts[j] + r * fam.g_out[j])
-        b.shared_info[j] = (k, o, tm, tj)
-        around.append([Side(k, -1, ti, tj, _sweep(o, ti, tj, fam.theta[i] + fam.theta[j]))])
-        t_in.append(ti)
-        t_out.append(tj)
-        corner_regions.append(
+    has = code != _ABSORBED
+    two = code == REFLEX
+    count = has.astype(np.int64) + two
+    base = len(b.disks)
+    first = base + np.cumsum(count) - count
+    rows = np.empty((int(count.sum()), 3))
+    rows[first[has] - base, :2] = c1[has]
+    rows[first[has] - base, 2] = r1[has]
+    rows[first[two] - base + 1, :2] = c2[two]
+    rows[first[two] - base + 1, 2] = radii[two]
+    reflex_row = np.zeros(len(rows), bool)
+    reflex_row[first[two] - base] = True
+    reflex_row[first[two] - base + 1] = True
+    kinds = np.where(reflex_row, "reflex", "corner").tolist()
+    disks: list[tuple[float, float, float]] = [(x, y, r) for x, y, r in rows.tolist()]
+    b.disks.extend(disks)
+    b.kinds.extend(kinds)
+    while len(b._buffer) < len(b.disks):
+        b._buffer = np.vstack((b._buffer, np.zeros_like(b._buffer)))
+    b._buffer[base : len(b.disks)] = rows
+    absorbed = np.nonzero(code == _ABSORBED)[0]
+    first[absorbed] = first[b.prev_v[absorbed]]
+    if b.rec is not None:
+        k = base
+        for i, c in enumerate(code.tolist()):
+            e_in, j = int(b.prev_v[i]), int(b.next_v[i])
+            if c == CONVEX:
+                touches: list[tuple[str, ...]] = [(f"edge {e_in}", f"edge {i}")]
+            elif c == STRAIGHT:
+                touches = [(f"vertex {i}",)]
+            elif c == _SHARED:
+                touches = [(f"edge {e_in}", f"edge {i}", f"edge {j}")]
+            elif c == REFLEX:
+                bisector = f"bisector at vertex {i}"
+                touches = [(f"edge {e_in}", bisector), (f"edge {i}", bisector)]
+            else:
+                touches = []
+            for t in touches:
+                b.rec.emit(DiskPlaced(k, kinds[k - base], disks[k - base], t, ()))
+                k += 1
+    return first
+
+
+def _corner_sweeps(code, fam, prev_v, next_v, c1, c2, p_in, p_out, p_mid, p_far):
+    """Sweeps of the corner disks' arcs: (A's first arc, A's second arc, region's arc at
+    the first disk, region's arc at the second disk) per vertex (0 where there is none).
+
+    Each sweep is ``pack._sweep`` of the scalar construction, disambiguated by
+    the angle the arc should have: pi plus the interior angle (plus half of it
+    for the two arcs of a reflex corner) in A, pi minus it in the corner region;
+    a shared disk's arc in A turns by the sum of the two corners' angles.
+    """
+    n = len(code)
+    out = np.zeros((4, n))
+    th = fam.theta
+    q = np.nonzero((code == CONVEX) | (code == _SHARED))[0]
+    a_in = directions(c1[q], p_in[q])
+    a_out = directions(c1[q], p_out[q])
+    cv = code[q] == CONVEX
+    x = q[cv]
+    out[0, x] = clockwise_sweeps(a_in[cv], a_out[cv], math.pi + th[x])
+    out[2, q] = clockwise_sweeps(a_out, a_in, math.pi - th[q])
+    x = q[~cv]
+    a_far = directions(c1[x], p_far[x])
+    out[0, x] = clockwise_sweeps(a_in[~cv], a_far, th[x] + th[next_v[x]])
+    # the second vertex of a shared disk: from the far tangency point back to the middle one
+    y = np.nonzero(code == _ABSORBED)[0]
+    sx = np.empty(n, np.int64)
+    sx[x] = np.arange(len(x))
+    g = sx[prev_v[y]]
+    out[2, y] = clockwise_sweeps(a_far[g], a_out[~cv][g], math.pi - th[y])
+    x = np.nonzero(code == REFLEX)[0]
+    half = 0.5 * th[x]
+    a_in = directions(c1[x], p_in[x])
+    a_mid1 = directions(c1[x], p_mid[x])
+    a_mid2 = directions(c2[x], p_mid[x])
+    a_out = directions(c2[x], p_out[x])
+    out[0, x] = clockwise_sweeps(a_in, a_mid1, math.pi + half)
+    out[1, x] = clockwise_sweeps(a_mid2, a_out, math.pi + half)
+    out[2, x] = clockwise_sweeps(a_mid1, a_in, math.pi - half)
+    out[3, x] = clockwise_sweeps(a_out, a_mid2, math.pi - half)
+    return out
+
+
+def _touching_edge_regions(
+    b: _Builder, touching, code, first, t_in_xy, t_out_xy, around, t_in, t_out
+):
+    """The small three-sided regions between the touching disks at the ends of an edge.
+
+    Where the disks at both ends of an edge touch, the straight side between
+    them becomes a region of its own and the two disks' arcs in A end at their
+    tangency point.  Tangency points and cuts are computed as arrays; the arcs
+    are shortened edge by edge in index order, since a disk whose arc is cut
+    at both ends (a convex corner touching both neighbours) is cut twice.
+    """
+    ti = np.nonzero(touching)[0]
+    if not len(ti):
+        return []
+    tj = b.next_v[ti]
+    # the last disk of the edge's first vertex, the first disk of its second
+    di = first[ti] + (code[ti] == REFLEX)
+    dj = first[tj]
+    disks = b.disk_array
+    o_i, r_i = disks[di, :2], disks[di, 2]
+    o_j, r_j = disks[dj, :2], disks[dj, 2]
+    s = (r_i / (r_i + r_j))[:, None]
+    tau = o_i + s * (o_j - o_i)  # tangency_point_circles, row by row
+    cut_i = np.remainder(directions(o_i, tau) - directions(o_i, t_out_xy[ti]), TWO_PI).tolist()
+    cut_j = np.remainder(directions(o_j, t_in_xy[tj]) - directions(o_j, tau), TWO_PI).tolist()
+    # rows of numpy floats, as the scalar tangency_point_circles gave them
+    taus = list(zip(tau[:, 0], tau[:, 1], strict=True))
+    out = []
+    for q, (i, j) in enumerate(zip(ti.tolist(), tj.tolist(), strict=True)):
+        t = taus[q]
+        d_i = around[i][-1]
+        around[i][-1] = Side(d_i.disk, d_i.edge, d_i.start, t, d_i.sweep - cut_i[q])
+        d_j = around[j][0]
+        around[j][0] = Side(d_j.disk, d_j.edge, t, d_j.end, d_j.sweep - cut_j[q])
+        out.append(
             (
-                i,
-                (
-                    Side(None, e_out, v, tm),
-                    Side(k, -1, tm, ti, _sweep(o, tm, ti, math.pi - fam.theta[i])),
-                    Side(None, e_in, ti, v),
-                ),
+                Side(None, i, t_out[i], t_in[j]),
+                Side(d_j.disk, -1, t_in[j], t, cut_j[q]),
+                Side(d_i.disk, -1, t, t_out[i], cut_i[q]),
             )
         )
-        return
-    # the second vertex: no disk of its own, no arc in A; filled in by
-    # _fill_absorbed once the first vertex has placed the disk
-    around.append([])
-    t_in.append(None)
-    t_out.append(None)
-    corner_regions.append((i, ()))
-
-
-def _fill_absorbed(b: _Builder, fam, absorbed, t_in, t_out, corner_regions):
-    """The corner regions and tangency points of the second vertices of shared disks."""
-    where = {v: q for q, (v, _) in enumerate(corner_regions)}
-    for i in np.nonzero(absorbed)[0].tolist():
-        k, o, tm, tj = b.shared_info[i]
-        v = (float(b.verts[i, 0]), float(b.verts[i, 1]))
-        t_in[i], t_out[i] = tm, tj
-        corner_regions[where[i]] = (
-            i,
-            (
-                Side(None, i, v, tj),
-                Side(k, -1, tj, tm, _sweep(o, tj, tm, math.pi - fam.theta[i])),
-                Side(None, int(b.prev_v[i]), tm, v),
-            ),
-        )
+    return out
 
 
 def _still_touching(verts, fam, radii, touching, next_v):
     """Which flagged edges still have their two disks tangent (to rounding)."""
     out = touching.copy()
-    for a in np.nonzero(touching)[0]:
-        bv = next_v[a]
-        ca = verts[a] + radii[a] * (fam.a2[a] if fam.kind[a] == REFLEX else fam.a1[a])
-        cb = verts[bv] + radii[bv] * fam.a1[bv]
-        gap = math.dist(ca, cb) - radii[a] - radii[bv]
-        out[a] = abs(gap) <= 1e-12 * (radii[a] + radii[bv])
+    a = np.nonzero(touching)[0]
+    bv = next_v[a]
+    ca = verts[a] + radii[a, None] * np.where(
+        (fam.kind[a] == REFLEX)[:, None], fam.a2[a], fam.a1[a]
+    )
+    cb = verts[bv] + radii[bv, None] * fam.a1[bv]
+    # math.dist as the scalar test had it (np.hypot may differ in the last bit)
+    dist = np.fromiter(map(math.dist, ca.tolist(), cb.tolist()), float, len(a))
+    gap = dist - radii[a] - radii[bv]
+    out[a] = np.abs(gap) <= 1e-12 * (radii[a] + radii[bv])
     return out
 
 
