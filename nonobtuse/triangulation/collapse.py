@@ -22,11 +22,14 @@ after simplify) and takes 18 % less CPU.
 A round takes the moves by what they save, removals before collapses, then
 in the order of their points, each unless an earlier one has replaced a
 triangle of its polygon; every move replaces the triangles of a polygon by
-others with the same boundary, so the mesh stays conforming.  The next round
-looks only at the points whose stars have changed (the others would fail as
-they did), until none moves.  Collapses free many neighbours, which let more
-pairs collapse: on the CG:SHOP instances the median falls from about 20.6 to
-about 6.75 triangles per input vertex.
+others with the same boundary, so the mesh stays conforming.  That greedy
+pass runs in numpy sweeps (:func:`_first_fit`), and a collapse's new point is
+searched for only when the pass reaches the pair (or after a few sweeps):
+about half of the pairs lose a triangle to an earlier move first and need
+no search.  The next round looks only at the points whose stars have changed
+(the others would fail as they did), until none moves.  Collapses free many
+neighbours, which let more pairs collapse: on the CG:SHOP instances the
+median falls from about 20.6 to about 6.75 triangles per input vertex.
 
 Where w may go.  A fan triangle (w, a, b) on the edge ab of Q is nonobtuse
 when w lies in the strip over ab (the angles at a and b, linear conditions),
@@ -55,9 +58,13 @@ SIMD kinds).
 
 Cost: per round O(candidates * d**3) for the removals' programme (simplify's
 batches) and O(pairs * d * STEPS) for the search, on the stars that changed,
-rounds shrinking by about a fifth each.  In CPU time about 1.6 times
-simplify's on ``benchmarks/common.simple_polygon(10000, 0)`` (17 s against
-11 s) and 3 times on the small CG:SHOP instances (numpy's fixed costs).
+rounds shrinking by about a fifth each.  On the mesh that stage 2 assembles
+for ``benchmarks/common.simple_polygon(10000, 0)`` (320 000 triangles) about
+15 CPU seconds: a third in the search (four fifths of it on the pairs that
+find no point), a third in the removals' programme, the rest bookkeeping.
+Memory: the big per-round tables (the pairs' polygons, their coordinates,
+the search's (rows, K, D) temporaries) are built by blocks of rows, and only
+for the pairs that may still collapse.
 """
 
 from __future__ import annotations
@@ -105,15 +112,20 @@ def collapse(points, triangles, kinds, protected):
     labels = np.asarray(kinds, dtype=object)
     fixed = np.asarray(protected, bool)
     dirty = np.ones(len(pts), bool)
+    # the points on P's boundary: only removals change them (a new point lies inside)
+    edge = simp._on_boundary(tris, len(pts))
     for _ in range(ROUNDS):
-        pts, tris, labels, keep, dirty, moved = _collapse_round(pts, tris, labels, fixed, dirty)
+        pts, tris, labels, keep, dirty, moved = _collapse_round(
+            pts, tris, labels, fixed, dirty, edge
+        )
         fixed = np.concatenate([fixed, np.zeros(len(keep) - len(fixed), bool)])[keep]
+        edge = np.concatenate([edge, np.zeros(len(keep) - len(edge), bool)])[keep]
         if not moved:
             break
     return pts, tris, labels
 
 
-def _collapse_round(points, triangles, kinds, protected, dirty):
+def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
     """One round: every move of a point or pair with a ``dirty`` point, the best first.
 
     The moves and the triangles they save (see the module docstring): removals
@@ -124,9 +136,12 @@ def _collapse_round(points, triangles, kinds, protected, dirty):
     and the pairs they touch need no search.  Returns (points, triangles,
     kinds, kept-points mask, touched mask of the kept points: the corners of
     the new triangles, the number of new triangles: 0 when nothing moved);
-    the new points come last.
+    the new points come last.  ``boundary`` marks the points on P's boundary
+    (found from the mesh when None).
     """
     xy, tri_array, n = points, triangles, len(points)
+    if boundary is None:
+        boundary = simp._on_boundary(tri_array, n)
     candidate = ~protected
     rows = np.arange(len(tri_array))
     if not dirty.all():
@@ -138,8 +153,6 @@ def _collapse_round(points, triangles, kinds, protected, dirty):
     sub = tri_array[rows]
     by_point, first = simp._corner_index(sub, n)
     counts = np.diff(first)
-    # (a candidate's star is whole in sub: its boundary edges are the mesh's)
-    boundary = simp._on_boundary(sub, n)
     flagged = simp._in_degenerate(sub, n)
     deg, link = _links(sub, by_point, first, candidate & ~flagged & ~boundary)
     fans = []
@@ -155,9 +168,7 @@ def _collapse_round(points, triangles, kinds, protected, dirty):
     for points, path in fans:
         sel = dirty[points]
         polygons.append((points[sel], np.full(sel.sum(), -1), path[sel], 1))
-    pairs = [
-        (u, v, c, 4, 2) for u, v, c in simp._pair_polygons(sub, by_point, first, candidate, dirty)
-    ]
+    pairs = [(u, v, c, 4, 2) for u, v, c in _pair_polygons(deg, link, dirty)]
     pairs += _boundary_pairs(deg, link, fans, dirty)
     polygons += [(u, v, c, g) for u, v, c, g, _ in pairs]
     # one batch per size (few polygons are solved one by one, in Python)
@@ -165,60 +176,70 @@ def _collapse_round(points, triangles, kinds, protected, dirty):
     for u, v, corners, gain in polygons:
         if len(u):
             by_size.setdefault(corners.shape[1], []).append((u, v, corners, np.full(len(u), gain)))
-    removals = []
+    # the removals that are possible: gains, ends, and their new triangles
+    r_gain, r_u, r_v, r_new = [], [], [], []
     for _, parts in sorted(by_size.items()):
         u, v, corners, gain = (np.concatenate([g[k] for g in parts]) for k in range(4))
         found, new = simp._solve_polygons(xy, corners)
-        removals.extend(
-            (-g, 0, a, b, t)
-            for g, a, b, t in zip(
-                gain[found].tolist(), u[found].tolist(), v[found].tolist(), new, strict=True
-            )
-        )
-    removals.sort(key=lambda m: m[:4])
-    tri_of = rows[by_point // 3].tolist()
-    bounds = first.tolist()
+        r_gain.append(gain[found])
+        r_u.append(u[found])
+        r_v.append(v[found])
+        r_new += new
+    del polygons, by_size
+    r_gain, r_u, r_v = (
+        np.concatenate(t) if t else np.zeros(0, dtype=np.intp) for t in (r_gain, r_u, r_v)
+    )
+    # the moves go by (-gain, kind (0 removal, 1 collapse), u, v): no two alike
+    order = np.lexsort((r_v, r_u, -r_gain))
+    r_gain, r_u, r_v = r_gain[order], r_u[order], r_v[order]
+    tri_of = rows[by_point // 3]
     alive = np.ones(len(tri_array), dtype=bool)
     added: list[int] = []
-    fans_taken: list[int] = []
-
-    def take(moves):
-        # each move unless an earlier one has replaced a triangle of its polygon
-        for _, kind, a, b, what in moves:
-            star = tri_of[bounds[a] : bounds[a + 1]]
-            if b >= 0:
-                star = star + tri_of[bounds[b] : bounds[b + 1]]
-            if alive[star].all():
-                alive[star] = False
-                if kind:
-                    fans_taken.append(what)
-                else:
-                    added.extend(what)
-
     # the removals that save more than a collapse can, first
-    split = next((f for f, m in enumerate(removals) if -m[0] < 2), len(removals))
-    take(removals[:split])
+    split = int(np.searchsorted(-r_gain, -1))
+    for w in _first_fit(r_u[:split], r_v[:split], first, tri_of, alive).tolist():
+        added.extend(r_new[order[w]])
     dead = np.zeros(n, bool)
     dead[tri_array[~alive].ravel()] = True
-    u, v, corners, count, gain = _padded([(u, v, c, g) for u, v, c, _, g in pairs])
     # a fan needs four corners at least and a convex polygon
-    xe, ye = _wrapped(xy, corners, count)
-    use = np.flatnonzero((count >= 4) & ~dead[u] & ~dead[v])
-    use = use[_convex(xe[use], ye[use], count[use])]
-    u, v, corners, count, xe, ye, gain = (t[use] for t in (u, v, corners, count, xe, ye, gain))
+    u, v, corners, count, gain = _padded([(u, v, c, g) for u, v, c, _, g in pairs], dead)
+    del pairs
+    use, xe, ye = _convex_rows(xy, corners, count)
+    u, v, corners, count, gain = (t[use] for t in (u, v, corners, count, gain))
     seeds_x = np.stack([xy[u, 0], xy[v, 0], 0.5 * (xy[u, 0] + xy[v, 0]), _mean(xe, count)], 1)
     seeds_y = np.stack([xy[u, 1], xy[v, 1], 0.5 * (xy[u, 1] + xy[v, 1]), _mean(ye, count)], 1)
-    wx, wy, score = _centres(xe, ye, count, seeds_x, seeds_y)
-    hit = np.flatnonzero(score >= 0)
-    hit = hit[_fan_ok(xe[hit], ye[hit], count[hit], wx[hit], wy[hit])]
-    rest = removals[split:] + [
-        (-g, 1, a, b, h)
-        for g, a, b, h in zip(
-            gain[hit].tolist(), u[hit].tolist(), v[hit].tolist(), hit.tolist(), strict=True
-        )
-    ]
-    rest.sort(key=lambda m: m[:4])
-    take(rest)
+    wx, wy = np.zeros(len(u)), np.zeros(len(u))
+
+    def search(problems):
+        # new points for the collapses of these pairs: whether their fans pass
+        got = _centres(*(t[problems] for t in (xe, ye, count, seeds_x, seeds_y)))
+        wx[problems], wy[problems], score = got
+        hit = np.flatnonzero(score >= 0)
+        p = problems[hit]
+        hit = hit[_fan_ok(xe[p], ye[p], count[p], wx[p], wy[p])]
+        found = np.zeros(len(problems), bool)
+        found[hit] = True
+        return found
+
+    # the other removals and the collapses, whose searches the greedy pass asks for
+    m_gain = np.concatenate([r_gain[split:], gain])
+    m_kind = np.repeat([0, 1], [len(r_gain) - split, len(gain)])
+    m_u, m_v = np.concatenate([r_u[split:], u]), np.concatenate([r_v[split:], v])
+    what = np.concatenate([order[split:], np.arange(len(gain))])  # removal or problem
+    rest = np.lexsort((m_v, m_u, m_kind, -m_gain))
+    m_kind, what = m_kind[rest], what[rest]
+    won = _first_fit(
+        m_u[rest],
+        m_v[rest],
+        first,
+        tri_of,
+        alive,
+        known=m_kind == 0,
+        resolve=lambda moves: search(what[moves]),
+    )
+    fans_taken = what[won[m_kind[won] == 1]].tolist()
+    for w in what[won[m_kind[won] == 0]].tolist():
+        added.extend(r_new[w])
     fans_of = np.array(fans_taken, dtype=np.intp)
     # the fans (q_i-1, q_i, w) of the collapses, w = n, n + 1, ... in their order
     ring, size = corners[fans_of], count[fans_of]
@@ -232,27 +253,135 @@ def _collapse_round(points, triangles, kinds, protected, dirty):
     xy = np.concatenate([xy, np.stack([wx[fans_of], wy[fans_of]], axis=1)])
     fixed = np.concatenate([protected, np.zeros(len(fans_of), bool)])
     tri_array = np.concatenate([tri_array, added_tris])
-    labels = list(kinds) + [simp.SIMPLIFIED] * k
+    labels = np.concatenate([kinds, np.full(k, simp.SIMPLIFIED, dtype=object)])
     alive = np.concatenate([alive, np.ones(k, dtype=bool)])
     return (*_compacted(xy, tri_array, labels, alive, fixed, m), k)
 
 
-def _padded(groups):
-    """The pairs' polygons in one table, corners padded with -1.
+#: fewer open moves than this are decided one by one, in Python (numpy's fixed costs)
+_FEW_MOVES = 2000
+#: the searches of the collapses that the greedy pass reaches run in this many batches at
+#: most, the rest in one (each batch pays numpy's fixed costs of the search)
+_SEARCH_SWEEPS = 3
+#: fewer searches than this left run in one batch
+_FEW_SEARCHES = 2000
 
-    ``groups`` lists (u, v, corners (P, d), gain) per polygon size.  Returns u,
-    v (P,), corners (P, D), their counts (P,) and the gains (P,).
+
+def _first_fit(a, b, first, tri_of, alive, known=None, resolve=None):
+    """The moves that a greedy pass in their order takes, and their triangles marked dead.
+
+    Move k replaces the star of point ``a[k]`` and, when ``b[k] >= 0``, that of
+    ``b[k]`` (``tri_of[first[p]:first[p + 1]]`` are the rows of p's triangles);
+    it is taken unless a triangle of its polygon is no longer ``alive``
+    (updated in place): replaced by an earlier move that was taken.  Returns
+    the indices of the taken moves, ascending.
+
+    A move whose ``known`` is False is possible only if ``resolve(moves)``
+    says so (an array of bools for an ascending array of such moves): the
+    search for a collapse's new point.  It is asked only for the moves that
+    the pass reaches, or that are left after a few sweeps: those that an
+    earlier move takes a triangle from need no search.
+
+    Decided in sweeps with numpy: an open move none of whose triangles is
+    in an earlier open move is reached by the one-by-one pass too (every
+    earlier move that could block it has been turned down), and the open
+    moves that share a triangle with a taken one are turned down; the last
+    few open moves are taken one by one.  The same moves as the plain loop
+    in order, whatever the sweeps (each move's answer is its own).
+    """
+    m = len(a)
+    if not m:
+        return np.zeros(0, dtype=np.intp)
+    ok = np.ones(m, bool) if known is None else known.copy()
+    unknown = ~ok
+    # the entries (move, triangle) of every polygon, by move
+    ends = np.concatenate([a, b[b >= 0]])
+    owner = np.concatenate([np.arange(m), np.flatnonzero(b >= 0)])
+    lens = first[ends + 1] - first[ends]
+    step = np.repeat(first[ends] - (np.cumsum(lens) - lens), lens)
+    order = np.argsort(np.repeat(owner, lens), kind="stable")
+    ent_tri = tri_of[(np.arange(len(step)) + step)[order]]
+    ent_move = np.repeat(owner, lens)[order]
+    open_ = np.ones(m, bool)
+    open_[ent_move[~alive[ent_tri]]] = False
+    won = []
+    lowest = np.full(len(alive), m, dtype=np.intp)
+    sweeps = 0
+    while True:
+        keep = open_[ent_move]
+        ent_tri, ent_move = ent_tri[keep], ent_move[keep]
+        waiting = np.flatnonzero(open_ & unknown)
+        few = len(ent_move) < _FEW_MOVES * 8
+        if len(waiting) and (few or sweeps >= _SEARCH_SWEEPS or len(waiting) < _FEW_SEARCHES):
+            # the rest of the searches at once (before the moves are taken one by one)
+            ok[waiting] = resolve(waiting)
+            unknown[waiting] = False
+            open_[waiting[~ok[waiting]]] = False
+            continue
+        if few:
+            break
+        # the first open move of each triangle
+        np.minimum.at(lowest, ent_tri, ent_move)
+        blocked = np.zeros(m, bool)
+        blocked[ent_move[lowest[ent_tri] != ent_move]] = True
+        lowest[ent_tri] = m
+        first_open = open_ & ~blocked
+        ask = np.flatnonzero(first_open & unknown)
+        if len(ask):
+            sweeps += 1
+            ok[ask] = resolve(ask)
+            unknown[ask] = False
+            open_[ask[~ok[ask]]] = False
+        win = first_open & ok
+        alive[ent_tri[win[ent_move]]] = False
+        won.append(np.flatnonzero(win))
+        open_ &= ~win
+        open_[ent_move[~alive[ent_tri]]] = False
+    # the rest one by one, in order (every answer is known)
+    cut = np.flatnonzero(np.diff(ent_move)) + 1
+    tail = []
+    for k, tris in zip(
+        ent_move[np.concatenate([[0], cut])].tolist() if len(ent_move) else [],
+        np.split(ent_tri, cut) if len(ent_move) else [],
+        strict=True,
+    ):
+        if alive[tris].all():
+            alive[tris] = False
+            tail.append(k)
+    won.append(np.array(tail, dtype=np.intp))
+    return np.sort(np.concatenate(won))
+
+
+def _padded(groups, dead):
+    """The pairs' polygons that may collapse, in one table, corners padded with -1.
+
+    ``groups`` lists (u, v, corners (P, d), gain) per polygon size; the pairs
+    with a ``dead`` end (a removal has replaced a triangle of theirs) and the
+    polygons of fewer than four corners (no fan) are left out.  Returns u, v
+    (P,), corners (P, D), their counts (P,) and the gains (P,); D is the widest
+    polygon's size, whether or not it is left out (the seeds' sums depend on it).
     """
     groups = [g for g in groups if len(g[0])]
     if not groups:
         e = np.zeros(0, dtype=np.intp)
         return e, e, np.zeros((0, 4), dtype=np.intp), e, e
     width = max(g[2].shape[1] for g in groups)
+    groups = [
+        tuple(t[sel] for t in g[:3]) + (g[3],)
+        for g in groups
+        if g[2].shape[1] >= 4
+        for sel in [~dead[g[0]] & ~dead[g[1]]]
+    ]
+    if not groups:
+        e = np.zeros(0, dtype=np.intp)
+        return e, e, np.zeros((0, width), dtype=np.intp), e, e
     u = np.concatenate([g[0] for g in groups])
     v = np.concatenate([g[1] for g in groups])
-    corners = np.concatenate(
-        [np.pad(g[2], ((0, 0), (0, width - g[2].shape[1])), constant_values=-1) for g in groups]
-    )
+    corners = np.full((len(u), width), -1, dtype=np.intp)
+    start = 0
+    for g in groups:
+        corners[start : start + len(g[0]), : g[2].shape[1]] = g[2]
+        start += len(g[0])
     count = np.concatenate([np.full(len(g[0]), g[2].shape[1], dtype=np.intp) for g in groups])
     gain = np.concatenate([np.full(len(g[0]), g[3], dtype=np.intp) for g in groups])
     return u, v, corners, count, gain
@@ -278,6 +407,24 @@ def _links(tri_array, by_point, first, candidate):
             link[vs[good], :d] = order[good]
             deg[vs[good]] = d
     return deg, link
+
+
+def _pair_polygons(deg, link, dirty):
+    """:func:`~.simplify._pair_polygons` from the links that :func:`_links` has found.
+
+    The same pairs (the candidates whose link is a cycle, ``deg`` > 0), in
+    other groups; the round's decisions do not depend on the pairs' order.
+    """
+    cands = np.flatnonzero(deg > 0)
+    at = np.full(len(deg), -1, dtype=np.intp)
+    at[cands] = np.arange(len(cands))
+    degrees = np.append(deg[cands], 0)  # [-1]: not a candidate
+    links = link[cands]
+    groups = []
+    for start in range(0, len(cands), simp._BLOCK):
+        a, t = np.nonzero(links[start : start + simp._BLOCK] >= 0)
+        groups += simp._pairs_at(a + start, t, cands, at, links, degrees, dirty)
+    return groups
 
 
 def _fans(xy, tri_array, by_point, first, points, d):
@@ -370,6 +517,24 @@ def _wrapped(xy, corners, count):
     return xy[idx, 0], xy[idx, 1]
 
 
+def _convex_rows(xy, corners, count):
+    """The convex polygons: their rows, and their corners' coordinates (:func:`_wrapped`).
+
+    By blocks of rows, so that only the convex polygons' coordinates are held.
+    """
+    rows, xs, ys = [], [], []
+    for s in range(0, len(corners), simp._BLOCK):
+        xe, ye = _wrapped(xy, corners[s : s + simp._BLOCK], count[s : s + simp._BLOCK])
+        ok = np.flatnonzero(_convex(xe, ye, count[s : s + simp._BLOCK]))
+        rows.append(ok + s)
+        xs.append(xe[ok])
+        ys.append(ye[ok])
+    if not rows:
+        e = np.zeros((0, corners.shape[1] + 1))
+        return np.zeros(0, dtype=np.intp), e, e
+    return np.concatenate(rows), np.concatenate(xs), np.concatenate(ys)
+
+
 def _mean(xe, count):
     """(P,) the mean of the real corners."""
     j = np.arange(xe.shape[1])[None, :]
@@ -458,6 +623,24 @@ def _slivers(xe, ye, count, wx, wy):
     return (thin & (np.arange(ex.shape[1])[None, :] < count[:, None])).any(axis=1)
 
 
+#: candidates (problems times directions) that one block of the search scores
+_SEARCH_CELLS = 1 << 12
+
+
+def _blocked(evaluate, rows, cand):
+    """``evaluate(rows, cand)`` by blocks of :data:`_SEARCH_CELLS` candidates, joined.
+
+    Each row's score is its own; the blocks bound the memory of the score's
+    (rows, K, D) temporaries.
+    """
+    size = max(1, _SEARCH_CELLS // max(1, cand.shape[1]))
+    if len(rows) <= size:
+        return evaluate(rows, cand)
+    return np.concatenate(
+        [evaluate(rows[s : s + size], cand[s : s + size]) for s in range(0, len(rows), size)]
+    )
+
+
 def _maximise(evaluate, start, h, directions, good):
     """Pattern search for many problems at once: the best of ``pos + h * directions``.
 
@@ -467,14 +650,14 @@ def _maximise(evaluate, start, h, directions, good):
     reaches ``good``.  Returns (positions, scores).
     """
     pos = start.copy()
-    best = evaluate(np.arange(len(pos)), pos[:, None, :])[:, 0]
+    best = _blocked(evaluate, np.arange(len(pos)), pos[:, None, :])[:, 0]
     h = h.copy()
     active = np.flatnonzero(best < good)
     for step in range(1, STEPS + 1):
         if not len(active):
             break
         cand = pos[active, None, :] + h[active, None, None] * directions[None, :, :]
-        m = evaluate(active, cand)
+        m = _blocked(evaluate, active, cand)
         k = m.argmax(axis=1)
         got = m[np.arange(len(active)), k]
         better = got > best[active]
@@ -503,8 +686,13 @@ def _centres(xe, ye, count, seeds_x, seeds_y):
         sel = np.flatnonzero((count >= lo) & (count <= hi))
         if len(sel):
             w = min(hi, xe.shape[1] - 1)
-            wx[sel], wy[sel], score[sel] = _centres_of(
-                xe[sel, : w + 1], ye[sel, : w + 1], count[sel], seeds_x[sel], seeds_y[sel]
+            wx[sel], wy[sel], score[sel] = simp._by_blocks(
+                _centres_of,
+                xe[sel, : w + 1],
+                ye[sel, : w + 1],
+                count[sel],
+                seeds_x[sel],
+                seeds_y[sel],
             )
     return wx, wy, score
 
@@ -541,7 +729,7 @@ def _centres_of(xe, ye, count, seeds_x, seeds_y):
             return _fan_score(*(t[rows] for t in a), cand[:, :, 0], cand[:, :, 1])
 
         sx, sy = seeds_x[free], seeds_y[free]
-        k = _fan_score(*a, sx, sy).argmax(axis=1)
+        k = _blocked(plane, np.arange(len(free)), np.stack([sx, sy], axis=2)).argmax(axis=1)
         rows = np.arange(len(free))
         start = np.stack([sx[rows, k], sy[rows, k]], axis=1)
         pos, best = _maximise(plane, start, 0.25 * size[free], _PLANE, GOOD)
@@ -564,7 +752,7 @@ def _centres_of(xe, ye, count, seeds_x, seeds_y):
             return _fan_score(*(t[rows] for t in a), cx, cy, skip_a[rows], skip_b[rows])
 
         t0 = size[line][:, None] * (np.arange(8) + 0.5)[None, :] / 8
-        k = along(rows, t0[:, :, None]).argmax(axis=1)
+        k = _blocked(along, rows, t0[:, :, None]).argmax(axis=1)
         pos, best = _maximise(along, t0[rows, k][:, None], size[line] / 16, _LINE, GOOD)
         wx[line], wy[line], score[line] = qx + pos[:, 0] * dx, qy + pos[:, 0] * dy, best
     cross = np.flatnonzero(n_tight >= 2)
@@ -624,7 +812,7 @@ def _compacted(points, triangles, labels, alive, protected, m):
     return (
         points[used],
         new_index[kept].astype(np.int64),
-        np.array([labels[k] for k in keep.tolist()], dtype=object),
+        labels[keep],
         used,
         touched[used],
     )
