@@ -813,11 +813,17 @@ def _admissible(sides):
     return all(s.disk is None or s.sweep < TWO_PI - 1e-9 for s in sides)
 
 
-def _stage2(b: _Builder, sides):
-    """Stage 2's triangulation of a final region (triangles None if none applies)."""
-    from ..triangulation.assemble import triangulate_sides
+def _stage2(b: _Builder, regions):
+    """Stage 2's triangulation of final regions, all at once (triangles None where none applies).
 
-    return triangulate_sides(sides, False, b.disk_array, b.edge_start, b.edge_end, b.edge_normal)
+    The results are kept for the assembly (:attr:`Packing.constructions`); the
+    four-sided regions are triangulated together, in numpy batches, with the
+    very results of the region-by-region constructions
+    (:func:`.assemble.triangulate_sides_many`).
+    """
+    from ..triangulation.assemble import triangulate_sides_many
+
+    return triangulate_sides_many(regions, b.disk_array, b.edge_start, b.edge_end, b.edge_normal)
 
 
 def _awkward_side(sides):
@@ -832,11 +838,11 @@ def _subdivide(b: _Builder, big, big_id):
     """Split arc polygons until each has at most four sides (Lemma 1).
 
     Breadth first: every region of one level is checked (stage 2 on the
-    four-sided ones), the split disks of those to split are searched for
-    together (:func:`.subdivide.find_split_disks`), and then the regions are
-    split in queue order, so that disks and regions are numbered as if one at
-    a time.  A piece's side arrays are its parent's rows plus three new ones.
-    A big polygon gets several disjoint disks in one round
+    four-sided ones, all at once: :func:`_stage2`), the split disks of those
+    to split are searched for together (:func:`.subdivide.find_split_disks`),
+    and then the regions are split in queue order, so that disks and regions
+    are numbered as if one at a time.  A piece's side arrays are its parent's
+    rows plus three new ones.  A big polygon gets several disjoint disks in one round
     (:func:`.subdivide._many_disks`), which keeps the recursion a few levels
     deep: its disks are placed (numbered in rank order), then the polygon is
     closed and its pieces, the faces of its boundary and the disks, created.
@@ -859,10 +865,15 @@ def _subdivide(b: _Builder, big, big_id):
         queue.clear()
         done: dict[int, Any] = {}
         jobs, prefer = [], []
+        admissible = [_admissible(sides) for sides, _, _ in level]
+        # stage 2 on the level's four-sided regions together (no disk is added
+        # before the level's checks are done)
+        checked = [i for i, (sides, _, _) in enumerate(level) if admissible[i] and len(sides) == 4]
+        results = dict(zip(checked, _stage2(b, [level[i][0] for i in checked]), strict=True))
         for i, (sides, _, _) in enumerate(level):
             p = None
-            if _admissible(sides):
-                tris = None if len(sides) == 3 else _stage2(b, sides)
+            if admissible[i]:
+                tris = results.get(i)
                 if tris is None or tris[0] is not None:
                     done[i] = tris
                     continue

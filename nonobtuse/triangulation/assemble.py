@@ -21,7 +21,13 @@ from ..frames.events import DiskPlaced, RegionClassified, RegionTriangulated, St
 from ..geometry.constructions import point_on_segment
 from .common import Obj, orient
 from .corner import triangulate_corner
-from .four_sided import _circle_centre, augmented_polygon, triangulate_four_sided
+from .four_sided import (
+    BATCH_MIN,
+    _circle_centre,
+    augmented_polygon,
+    triangulate_four_groups,
+    triangulate_four_sided,
+)
 from .three_sided import triangulate_three_sided
 
 
@@ -81,6 +87,43 @@ def triangulate_sides(sides, holds_vertex, disks, edge_start, edge_end, edge_nor
 
     objs = side_objects(sides, disks, edge_normal)
     return _triangulate(objs, tangency_points(sides), holds_vertex, on_edge)
+
+
+def triangulate_sides_many(regions, disks, edge_start, edge_end, edge_normal):
+    """:func:`triangulate_sides` of many regions (none holding a vertex of P), in order.
+
+    The four-sided regions, nearly all of stage 1's final regions, go through
+    :func:`.four_sided.triangulate_four_many` together, a batch per pattern of
+    straight sides; it gives the very results of the scalar constructions, or
+    leaves a region to them; every other region, and those of a pattern with
+    fewer than :data:`.four_sided.BATCH_MIN` regions, is triangulated on its own.
+    """
+    out: list = [None] * len(regions)
+    groups: dict[tuple[bool, ...], list[int]] = {}
+    for i, sides in enumerate(regions):
+        if len(sides) == 4:
+            groups.setdefault(tuple(s.disk is None for s in sides), []).append(i)
+    # a small batch costs more than its regions one by one
+    groups = {k: v for k, v in groups.items() if len(v) >= BATCH_MIN}
+    rows = np.asarray(disks, dtype=np.float64)
+    batches = []
+    for lines, members in groups.items():
+        # a line's disk row and a disk's edge row are placeholders (row 0): not read
+        which = np.array(
+            [[(s.edge, 0) if s.disk is None else (0, s.disk) for s in regions[i]] for i in members],
+            dtype=np.int64,
+        ).reshape(-1, 4, 2)
+        ts = np.array([[s.start for s in regions[i]] for i in members], dtype=np.float64)
+        d = rows[which[..., 1]] if len(rows) else np.zeros((len(members), 4, 3))
+        edges = which[..., 0]
+        batches.append((lines, d[..., :2], d[..., 2], ts, edge_start[edges], edge_end[edges]))
+    for members, res in zip(groups.values(), triangulate_four_groups(batches), strict=True):
+        for i, r in zip(members, res, strict=True):
+            out[i] = r
+    for i, sides in enumerate(regions):
+        if out[i] is None:
+            out[i] = triangulate_sides(sides, False, disks, edge_start, edge_end, edge_normal)
+    return out
 
 
 def tangency_points(sides):

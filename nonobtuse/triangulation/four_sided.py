@@ -41,9 +41,23 @@ centres (with o*, and C*'s tangency points on it).
 from __future__ import annotations
 
 import math
+from typing import Any
 
-from ..geometry.constructions import circumcentre, pole, radical_foot
-from .common import Obj, fan, good, has_sliver, midpoint, nonobtuse_at
+import numpy as np
+
+from ..geometry.constructions import circumcentre, point_on_segment, pole, radical_foot
+from .common import (
+    ANGLE_SLACK,
+    HALF_PI,
+    Obj,
+    fan,
+    good,
+    has_sliver,
+    max_angle,
+    midpoint,
+    nonobtuse_at,
+    rounding_slack,
+)
 
 
 def augmented_polygon(objs, ts):
@@ -286,3 +300,580 @@ def _centring(ca, cb, line_point):
         t_disk = (o[0] + rho * ux, o[1] + rho * uy)
         return (c, r, t_disk, foot) if swap else (c, r, foot, t_disk)
     return centring_disk(ca, cb)
+
+
+# -- many four-sided regions at once ------------------------------------------
+#
+# The stage 2 check of stage 1's subdivision runs :func:`triangulate_four_sided`
+# on every final four-sided region.  The functions below do the same for many
+# regions at once, as numpy arrays, a batch per pattern of straight sides (so
+# that the polygons and fans have the same shape in every row): the same
+# operations in the same order on the same doubles (numpy's +, -, *, / and abs
+# round as Python's, and nothing is fused), so every coordinate and every
+# decision is bit for bit the scalar one.  Where the scalar code calls ``math``
+# (``atan2`` in the slow branches of :func:`.common.nonobtuse_at` and
+# :func:`.common.good`, ``math.dist`` in :func:`.common.has_sliver`, ``hypot``
+# in :func:`_centring`), whose last bit numpy need not match, numpy's value
+# decides only where it is far from the threshold (``_ANGLE_BAND``,
+# ``_SLIVER_BAND``); the few entries near it go to the scalar functions
+# themselves, and C* is made by the scalar :func:`_centring`.
+
+#: has_sliver's answer is left to the scalar function when a slack is this
+#: close to the limit (relative): np.hypot and math.dist may differ by an ulp
+_SLIVER_BAND = 1e-9
+#: an angle test is left to the scalar function when numpy's angle is this close
+#: to the threshold (radians): numpy's atan2 and hypot may differ from math's
+#: in the last bit or two, some 1e-16 here
+_ANGLE_BAND = 1e-13
+#: a batch costs some 4 ms of numpy calls whatever its size, then some 30 us a
+#: region, where the scalar construction takes some 150 to 200 us: fewer
+#: regions than this are triangulated one by one
+BATCH_MIN = 24
+#: regions with a coordinate or radius this large (or not finite) are left to
+#: the scalar code: the products of the predicates could overflow
+_HUGE = 1e60
+
+
+def _as_points(a):
+    """Rows of an (..., 2) array as tuples of Python floats (for the scalar functions)."""
+    return [tuple(p) for p in np.asarray(a).reshape(-1, 2).tolist()]
+
+
+def _nonobtuse_at_many(a, b, c, where):
+    """:func:`.common.nonobtuse_at` for arrays of points (k, 2), at the rows ``where``.
+
+    The shortcut is vectorised (the same operations); the rows it does not decide
+    go to the scalar function.  Rows outside ``where`` are False.
+    """
+    with np.errstate(all="ignore"):
+        ux, uy = a[:, 0] - b[:, 0], a[:, 1] - b[:, 1]
+        vx, vy = c[:, 0] - b[:, 0], c[:, 1] - b[:, 1]
+        x, y = ux * vx + uy * vy, np.abs(ux * vy - uy * vx)
+        out = -x < 1e-13 * y
+        # the slow branch, angle_at(a, b, c) <= HALF_PI + ANGLE_SLACK, with numpy's
+        # atan2 of the very operands where it is far from the threshold
+        off = np.arctan2(y, x) - (HALF_PI + ANGLE_SLACK)
+    sure = np.abs(off) > _ANGLE_BAND
+    out |= sure & (off < 0)
+    out &= where
+    rest = np.flatnonzero(where & ~out & ~sure)
+    if len(rest):
+        pa, pb, pc = _as_points(a[rest]), _as_points(b[rest]), _as_points(c[rest])
+        out[rest] = [nonobtuse_at(*abc) for abc in zip(pa, pb, pc, strict=True)]
+    return out
+
+
+def _good_many(tris, where, valid=None):
+    """:func:`.common.good` of each row of ``tris`` (k, T, 3, 2), at the rows ``where``.
+
+    ``valid`` (k, T) marks the triangles a row has (all when None).  The tests
+    of :func:`.common.good` are vectorised with its operations; a triangle that
+    is neither acute nor right up to 1e-13 is decided by ``max_angle`` and
+    ``rounding_slack`` themselves.  Rows outside ``where`` are False.
+    """
+    a, b, c = tris[:, :, 0], tris[:, :, 1], tris[:, :, 2]
+    ax, ay, bx, by, cx, cy = a[..., 0], a[..., 1], b[..., 0], b[..., 1], c[..., 0], c[..., 1]
+    with np.errstate(all="ignore"):
+        abx, aby, acx, acy = bx - ax, by - ay, cx - ax, cy - ay
+        scale = np.maximum(
+            np.maximum(np.abs(abx), np.abs(aby)), np.maximum(np.abs(acx), np.abs(acy))
+        )
+        oriented = abx * acy - aby * acx > 1e-13 * scale * scale
+        bcx, bcy = cx - bx, cy - by
+        x_a = acx * abx + acy * aby
+        minus_x_b = abx * bcx + aby * bcy
+        x_c = bcx * acx + bcy * acy
+        fine = (x_a > 0) & (minus_x_b < 0) & (x_c > 0)
+        fine |= (
+            ((x_a > 0) | (-x_a < 1e-13 * np.abs(acx * aby - acy * abx)))
+            & ((minus_x_b < 0) | (minus_x_b < 1e-13 * np.abs(abx * bcy - aby * bcx)))
+            & ((x_c > 0) | (-x_c < 1e-13 * np.abs(bcx * acy - bcy * acx)))
+        )
+    use = np.broadcast_to(where[:, None], oriented.shape)
+    if valid is not None:
+        use = use & valid
+    slow = use & oriented & ~fine
+    # the slow branch, max_angle(t) > HALF_PI + rounding_slack(t), with numpy's
+    # atan2 and hypot where the answer is clear; the angles from the operands
+    # angle_at forms, the slack as has_sliver forms it
+    ok = oriented & fine
+    sure = np.zeros_like(slow)
+    if slow.any():
+        i, j = np.nonzero(slow)
+        t = tris[i, j]
+        a, b, c = t[:, 0], t[:, 1], t[:, 2]
+        with np.errstate(all="ignore"):
+            worst = np.maximum(
+                np.maximum(_angle_many(c, a, b), _angle_many(a, b, c)), _angle_many(b, c, a)
+            )
+            off = worst - (HALF_PI + _slack_many(t))
+        clear = np.abs(off) > _ANGLE_BAND
+        sure[i, j] = clear
+        ok[i[clear], j[clear]] = off[clear] < 0
+    rest = np.argwhere(slow & ~sure)
+    if len(rest):
+        corners = tris[rest[:, 0], rest[:, 1]].tolist()
+        for (i, j), t in zip(rest.tolist(), corners, strict=True):
+            tri = (tuple(t[0]), tuple(t[1]), tuple(t[2]))
+            ok[i, j] = not max_angle(tri) > HALF_PI + rounding_slack(tri)
+    return where & (ok | ~use).all(axis=1)
+
+
+def _has_sliver_many(tris, where, valid=None, limit=1e-11):
+    """:func:`.common.has_sliver` of each row of ``tris`` (k, T, 3, 2), at the rows ``where``.
+
+    The slacks are formed as :func:`.common.rounding_slack` forms them but with
+    ``np.hypot`` for ``math.dist``; a row whose answer a slack within
+    ``_SLIVER_BAND`` of the limit could change goes to the scalar function.  The
+    rows are finite and non-degenerate (they passed :func:`_good_many`), so no
+    slack is NaN.
+    """
+    a, b, c = tris[:, :, 0], tris[:, :, 1], tris[:, :, 2]
+    size = np.abs(tris).reshape(*tris.shape[:2], 6).max(axis=2)
+    with np.errstate(all="ignore"):
+        shortest = np.minimum(
+            np.minimum(
+                np.hypot(*(b - a).transpose(2, 0, 1)), np.hypot(*(c - b).transpose(2, 0, 1))
+            ),
+            np.hypot(*(a - c).transpose(2, 0, 1)),
+        )
+        slack = ANGLE_SLACK + 16 * 2.220446049250313e-16 * size / np.maximum(shortest, 1e-300)
+    use = np.broadcast_to(where[:, None], slack.shape)
+    if valid is not None:
+        use = use & valid
+    above = (use & (slack > limit * (1 + _SLIVER_BAND))).any(axis=1)
+    near = (use & (np.abs(slack - limit) <= limit * _SLIVER_BAND)).any(axis=1)
+    out = above.copy()
+    for i in np.flatnonzero(near & ~above).tolist():
+        row = tris[i] if valid is None else tris[i][valid[i]]
+        out[i] = has_sliver([tuple(map(tuple, t)) for t in row.tolist()], limit)
+    return out & where
+
+
+def _angle_many(a, b, c):
+    """:func:`.common.angle_at` for arrays of points (k, 2), with numpy's atan2."""
+    ux, uy = a[:, 0] - b[:, 0], a[:, 1] - b[:, 1]
+    vx, vy = c[:, 0] - b[:, 0], c[:, 1] - b[:, 1]
+    return np.arctan2(np.abs(ux * vy - uy * vx), ux * vx + uy * vy)
+
+
+def _slack_many(t):
+    """:func:`.common.rounding_slack` of triangles (k, 3, 2), with np.hypot for math.dist."""
+    a, b, c = t[:, 0], t[:, 1], t[:, 2]
+    size = np.abs(t).reshape(-1, 6).max(axis=1)
+    shortest = np.minimum(
+        np.minimum(np.hypot(*(b - a).T), np.hypot(*(c - b).T)), np.hypot(*(a - c).T)
+    )
+    return ANGLE_SLACK + 16 * 2.220446049250313e-16 * size / np.maximum(shortest, 1e-300)
+
+
+def _pole_many(o, rho, t1, t2):
+    """:func:`.geometry.constructions.pole` for arrays: (points, None mask)."""
+    u1x, u1y = (t1[:, 0] - o[:, 0]) / rho, (t1[:, 1] - o[:, 1]) / rho
+    u2x, u2y = (t2[:, 0] - o[:, 0]) / rho, (t2[:, 1] - o[:, 1]) / rho
+    d = 1.0 + u1x * u2x + u1y * u2y
+    p = np.stack((o[:, 0] + rho * (u1x + u2x) / d, o[:, 1] + rho * (u1y + u2y) / d), axis=1)
+    return p, d <= 1e-12
+
+
+def _radical_foot_many(o1, r1, o2, r2):
+    """:func:`.geometry.constructions.radical_foot` for arrays: (points, None mask)."""
+    dx, dy = o2[:, 0] - o1[:, 0], o2[:, 1] - o1[:, 1]
+    d2 = dx * dx + dy * dy
+    s = 0.5 * (1.0 + (r1 * r1 - r2 * r2) / d2)
+    return np.stack((o1[:, 0] + s * dx, o1[:, 1] + s * dy), axis=1), d2 == 0.0
+
+
+def _circle_centre_many(t):
+    """:func:`_circle_centre` for arrays (k, 4, 2): (centres, None mask)."""
+    triples = np.array(((1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2)))
+    a, b, c = t[:, triples[:, 0]], t[:, triples[:, 1]], t[:, triples[:, 2]]
+    s = np.abs(
+        (b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1])
+        - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0])
+    )
+    # the first largest, as the scalar loop's strict comparison keeps it
+    k = np.argmax(s, axis=1)
+    rows = np.arange(len(t))
+    a, b, c = a[rows, k], b[rows, k], c[rows, k]
+    bx, by = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    cx, cy = c[:, 0] - a[:, 0], c[:, 1] - a[:, 1]
+    d = 2.0 * (bx * cy - by * cx)
+    b2 = bx * bx + by * by
+    c2 = cx * cx + cy * cy
+    centre = np.stack((a[:, 0] + (cy * b2 - by * c2) / d, a[:, 1] + (bx * c2 - cx * b2) / d), 1)
+    return centre, d == 0.0
+
+
+def _on_edge_many(a, b, p):
+    """:func:`.geometry.constructions.point_on_segment` for arrays (k, 2): the same branches."""
+    dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    with np.errstate(all="ignore"):
+        s = ((p[:, 0] - a[:, 0]) * dx + (p[:, 1] - a[:, 1]) * dy) / (dx * dx + dy * dy)
+        r = 1.0 - s
+        near = s <= 0.5
+        x = np.where(near, a[:, 0] + s * dx, b[:, 0] - r * dx)
+        y = np.where(near, a[:, 1] + s * dy, b[:, 1] - r * dy)
+    upright, flat = a[:, 0] == b[:, 0], a[:, 1] == b[:, 1]
+    x = np.where(upright, a[:, 0], np.where(flat, p[:, 0], x))
+    y = np.where(upright, p[:, 1], np.where(flat, a[:, 1], y))
+    return np.stack((x, y), axis=1)
+
+
+class _Regions:
+    """Many four-sided regions with the same straight sides, as arrays.
+
+    ``lines`` (4 bools) says which sides are straight; ``o`` (k, 4, 2) and
+    ``r`` (k, 4) are the disks' centres and radii, ``t`` (k, 4, 2) the tangency
+    points, ``ea``, ``eb`` (k, 4, 2) the end points of a straight side's edge of
+    P (the rows of disks and of lines are not used).
+    """
+
+    def __init__(self, lines, o, r, t, ea, eb):
+        self.lines, self.o, self.r, self.t, self.ea, self.eb = lines, o, r, t, ea, eb
+
+    def turned(self, k):
+        """The regions with their objects rotated to start at object k."""
+        turn = [(k + j) % 4 for j in range(4)]
+        return _Regions(
+            tuple(self.lines[j] for j in turn),
+            self.o[:, turn],
+            self.r[:, turn],
+            self.t[:, turn],
+            self.ea[:, turn],
+            self.eb[:, turn],
+        )
+
+    def on_edge(self, i, p):
+        return _on_edge_many(self.ea[:, i], self.eb[:, i], p)
+
+
+def _fan_many(p, ring, skip):
+    """:func:`.common.fan` with arrays for points: (k, len(ring) - (skip is not None), 3, 2)."""
+    n = len(ring)
+    return [np.stack((p, ring[i], ring[(i + 1) % n]), axis=1) for i in range(n) if i != skip]
+
+
+def _power_fan_many(g: _Regions, diagonal):
+    """:func:`power_fan` of regions with the same straight sides.
+
+    Returns (triangles, count, mask): the fan without q in the first ``count``
+    rows of ``triangles`` where it is taken (count is its size), else the fan
+    with q; the mask says where the scalar function does not return None.  The
+    polygons, the edge that holds p and the fans follow the scalar code step by
+    step, the objects' kinds being the same in every row.
+    """
+    g = g.turned((diagonal + 3) % 4)
+    lines, o, t = g.lines, g.o, g.t
+    k = len(t)
+    if lines[1] and lines[3]:
+        return np.zeros((k, 1, 3, 2)), np.ones(k, np.int64), np.zeros(k, bool)
+    line = 1 if lines[1] else 3 if lines[3] else None
+    live = np.ones(k, dtype=bool)
+    with np.errstate(all="ignore"):
+        ears = []
+        for ear in (0, 2):
+            ta, tb = t[:, ear], t[:, (ear + 1) % 4]
+            if lines[ear]:
+                ears.append(g.on_edge(ear, 0.5 * (ta + tb)))
+                continue
+            pe, none = _pole_many(o[:, ear], g.r[:, ear], ta, tb)
+            live &= ~none
+            ears.append(pe if line is None else g.on_edge(line, pe))
+        p0, p2 = ears
+        if line is None:
+            q, none = _radical_foot_many(o[:, 1], g.r[:, 1], o[:, 3], g.r[:, 3])
+            live &= ~none
+        else:
+            q = g.on_edge(line, o[:, 4 - line])
+    # the two halves of R+, with q marked "q"; points named by object and kind
+    point = {("t", j): t[:, j] for j in range(4)}
+    point.update({("o", j): o[:, j] for j in range(4)})
+    halves = []
+    for ear, p, da, db in ((0, p0, 1, 3), (2, p2, 3, 1)):
+        ta, tb = ("t", ear), ("t", (ear + 1) % 4)
+        poly: list[Any] = [ta] + ([] if lines[ear] else [("o", ear)]) + [tb]
+        poly += ([] if lines[da] else [("o", da)]) + ["q"] + ([] if lines[db] else [("o", db)])
+        if lines[ear]:
+            skip = 0
+        elif lines[da]:
+            skip = poly.index(tb)
+        elif lines[db]:
+            skip = len(poly) - 1
+        else:
+            skip = None
+        halves.append((p, poly, skip))
+    if line is None:
+        merged = _nonobtuse_at_many(o[:, 1], p0, o[:, 3], live)
+        merged = _nonobtuse_at_many(o[:, 1], p2, o[:, 3], merged)
+    else:
+        merged = np.zeros(k, dtype=bool)
+    fans = []
+    for use_q in (False, True):
+        tris = []
+        for p, poly, skip in halves:
+            i = poly.index("q")
+            if use_q:
+                ring = poly[:i] + [q] + poly[i + 1 :]
+                ring = [point[x] if isinstance(x, tuple) else x for x in ring]
+                tris += _fan_many(p, ring, skip)
+            else:
+                ring = [point[x] for x in poly[:i] + poly[i + 1 :]]
+                tris += _fan_many(
+                    p, ring, None if skip is None else (skip if skip < i else skip - 1)
+                )
+        fans.append(np.stack(tris, axis=1))
+    short = _good_many(fans[0], merged)
+    full = _good_many(fans[1], live & ~short)
+    out = fans[1].copy()
+    out[short, : fans[0].shape[1]] = fans[0][short]
+    count = np.where(short, fans[0].shape[1], fans[1].shape[1])
+    return out, count, short | full
+
+
+def _kites_many(g: _Regions):
+    """:func:`kites` of regions with the same straight sides.
+
+    Returns (triangles (k, T, 3, 2), valid (k, T), mask): per side, in the
+    scalar order, four slots for a disk (two taken when its kite splits along
+    o c or along its chord) and two for a straight side (one taken when its
+    triangle is nonobtuse at c).
+    """
+    lines, o, t = g.lines, g.o, g.t
+    k = len(t)
+    c, none = _circle_centre_many(t)
+    live = ~none
+    slots, valid = [], []
+    for i in range(4):
+        ta, tb = t[:, i], t[:, (i + 1) % 4]
+        if lines[i]:
+            whole = _nonobtuse_at_many(ta, c, tb, live)
+            m = g.on_edge(i, 0.5 * (ta + tb))
+            first = np.where(
+                whole[:, None, None], np.stack((ta, tb, c), 1), np.stack((m, tb, c), 1)
+            )
+            slots += [first, np.stack((m, c, ta), 1)]
+            valid += [np.ones(k, dtype=bool), ~whole]
+            continue
+        oi = o[:, i]
+        along_oc = _nonobtuse_at_many(oi, ta, c, live)
+        along_oc = _nonobtuse_at_many(c, tb, oi, along_oc)
+        chord = _nonobtuse_at_many(ta, oi, tb, live & ~along_oc)
+        chord = _nonobtuse_at_many(tb, c, ta, chord)
+        m = 0.5 * (ta + tb)
+        four = ~(along_oc | chord)
+        side = [np.stack(tri, 1) for tri in ((m, ta, oi), (m, oi, tb), (m, tb, c), (m, c, ta))]
+        for case, pair in (
+            (along_oc, ((ta, oi, c), (oi, tb, c))),
+            (chord, ((ta, oi, tb), (ta, tb, c))),
+        ):
+            for j in (0, 1):
+                side[j] = np.where(case[:, None, None], np.stack(pair[j], 1), side[j])
+        slots += side
+        valid += [np.ones(k, dtype=bool)] * 2 + [four] * 2
+    tris, taken = np.stack(slots, axis=1), np.stack(valid, axis=1)
+    return tris, taken, _good_many(tris, live, taken)
+
+
+def triangulate_four_many(lines, centres, radii, ts, edge_a, edge_b):
+    """:func:`triangulate_four_sided` of many regions with the same straight sides.
+
+    Parameters
+    ----------
+    lines : 4 bools, True where the regions' side i is straight (the same for all).
+    centres : (k, 4, 2) the disks' centres, in the regions' side order.
+    radii : (k, 4) their radii.
+    ts : (k, 4, 2) the tangency points (t_i where side i starts).
+    edge_a, edge_b : (k, 4, 2) a straight side's edge of P, its end points.
+        Rows of sides of the other kind are not read.
+
+    Returns
+    -------
+    A list of k results ``(triangles, construction, extra disks)``, each the
+    very one :func:`triangulate_four_sided` gives (the same doubles, lists and
+    tuples), or None where the scalar function must decide: a region no power
+    fan and no kites take and no centring disk helps, or one with a huge or
+    non-finite coordinate.  The candidates are ranked as there (slivers last,
+    then fewest triangles; the first of equals); the scalar one skips
+    candidates that cannot win, which does not change the choice.  Cost: O(k)
+    numpy work, plus the scalar functions on the few angles and slacks numpy
+    cannot decide bit for bit.
+    """
+    return triangulate_four_groups([(lines, centres, radii, ts, edge_a, edge_b)])[0]
+
+
+def triangulate_four_groups(groups):
+    """:func:`triangulate_four_many` of several groups ``(lines, centres, radii, ts,
+    edge_a, edge_b)``: a list of result lists.
+
+    The centring disks' pieces of all the groups' regions are triangulated
+    together (a batch per pattern of their straight sides): they are few per
+    group, and a batch costs some hundred numpy calls whatever its size.
+    """
+    made = [
+        _Regions(
+            tuple(bool(x) for x in lines),
+            *(np.asarray(x, dtype=np.float64) for x in arrays),
+        )
+        for lines, *arrays in groups
+    ]
+    outs, rest = [], []
+    # rows that are not live (a None of the scalar code) may hold NaN or inf:
+    # their values are never used, and warnings about them mean nothing
+    with np.errstate(all="ignore"):
+        for q, g in enumerate(made):
+            out, defer = _four_many(g)
+            outs.append(out)
+            rest += [(q, i) for i, res in enumerate(out) if res is None and not defer[i]]
+        if rest:
+            regions = [(made[q], i) for q, i in rest]
+            for (q, i), res in zip(rest, _centring_many(regions), strict=True):
+                outs[q][i] = res
+    return outs
+
+
+def _centring_many(regions):
+    """The centring disk branch of :func:`triangulate_four_sided` for regions ``(g, row)``.
+
+    C* is made by the scalar :func:`_centring` (it takes ``math.hypot``); the two
+    pieces of every region and choice of opposite pair are triangulated together
+    by :func:`_four_many`, a batch per pattern of straight sides (C* is a disk),
+    and the choice is the scalar loop's; a pattern with fewer than
+    :data:`BATCH_MIN` pieces is left to :func:`triangulate_four_sided` itself.
+    A region is None where a piece is deferred (a coordinate not finite) or
+    nothing applies.
+    """
+    # pattern -> [((q, a, piece), o, r, t, ea, eb, (objects, tangency points, line_point))]
+    pieces: dict[tuple[bool, ...], list] = {}
+    stars = {}
+    for q, (g, row) in enumerate(regions):
+        lines = g.lines
+        o, r = g.o[row].tolist(), g.r[row].tolist()
+        t = [tuple(p) for p in g.t[row].tolist()]
+        ea, eb = g.ea[row].tolist(), g.eb[row].tolist()
+        objs = [
+            Obj(edge=i) if lines[i] else Obj(centre=(o[i][0], o[i][1]), radius=r[i])
+            for i in range(4)
+        ]
+
+        def line_point(i, p, ea=ea, eb=eb):
+            return point_on_segment(ea[i], eb[i], p)
+
+        for a in (0, 1):
+            b = a + 2
+            cs = _centring(objs[a], objs[b], line_point)
+            if cs is None:
+                continue
+            c, rc, ta, tb = cs
+            stars[q, a] = (c, rc)
+            star = Obj(centre=c, radius=rc)
+            # piece 1: Ca (ta -> t_{a+1}), C_{a+1}, Cb (t_b -> tb), C* (tb -> ta);
+            # piece 2: Cb (tb -> t_{b+1}), C_{b+1}, Ca (t_a -> ta), C* (ta -> tb)
+            for k, (which, corners) in enumerate(
+                (
+                    ((a, a + 1, b), (ta, t[a + 1], t[b], tb)),
+                    ((b, (b + 1) % 4, a), (tb, t[(b + 1) % 4], t[a], ta)),
+                )
+            ):
+                key = (*(lines[i] for i in which), False)
+                pieces.setdefault(key, []).append(
+                    (
+                        (q, a, k),
+                        [o[i] for i in which] + [list(c)],
+                        [r[i] for i in which] + [rc],
+                        corners,
+                        [ea[i] for i in which] + [[0.0, 0.0]],
+                        [eb[i] for i in which] + [[0.0, 0.0]],
+                        ([objs[i] for i in which] + [star], list(corners), line_point),
+                    )
+                )
+    done: dict = {}
+    deferred = set()
+    for key, items in pieces.items():
+        cols = list(zip(*items, strict=True))
+        if len(items) < BATCH_MIN:
+            for name, (objs, ts, line_point) in zip(cols[0], cols[-1], strict=True):
+                tris = triangulate_four_sided(
+                    objs, ts, line_point, line_point, allow_centring=False
+                )
+                done[name] = tris if tris[0] is not None else None
+            continue
+        sub = _Regions(key, *(np.array(col, dtype=np.float64) for col in cols[1:-1]))
+        res, defer = _four_many(sub)
+        for name, tri, d in zip(cols[0], res, defer.tolist(), strict=True):
+            done[name] = tri
+            if d:
+                deferred.add(name[0])
+    out: list = []
+    for q in range(len(regions)):
+        best = cost = None
+        if q not in deferred:
+            for a in (0, 1):
+                if (q, a) not in stars:
+                    continue
+                one, two = done[q, a, 0], done[q, a, 1]
+                if one is None or two is None:
+                    continue
+                tris = one[0] + two[0]
+                rank = _cost(tris)
+                if cost is None or rank < cost:
+                    c, rc = stars[q, a]
+                    best, cost = (tris, "four-sided centring disk", ((c[0], c[1], rc),)), rank
+        out.append(best)
+    return out
+
+
+def _four_many(g: _Regions):
+    """The power fans and kites of :func:`triangulate_four_many`: (results, deferred).
+
+    A result is None where neither construction applies or the row is
+    deferred (a huge or non-finite coordinate: ``deferred`` is True there).
+    """
+    k = len(g.t)
+    if k == 0:
+        return [], np.zeros(0, dtype=bool)
+    disk = ~np.array(g.lines)
+    tame = (
+        (np.abs(g.t) < _HUGE).all(axis=(1, 2))
+        & (np.abs(g.o[:, disk]) < _HUGE).all(axis=(1, 2))
+        & (np.abs(g.r[:, disk]) < _HUGE).all(axis=1)
+        & (g.r[:, disk] > 0).all(axis=1)
+        & (np.abs(g.ea[:, ~disk]) < _HUGE).all(axis=(1, 2))
+        & (np.abs(g.eb[:, ~disk]) < _HUGE).all(axis=(1, 2))
+    )
+    candidates = []
+    for diagonal in (1, 0):
+        tris, count, ok = _power_fan_many(g, diagonal)
+        valid = np.arange(tris.shape[1])[None, :] < count[:, None]
+        candidates.append((tris, valid, count, ok, "four-sided power fan"))
+    tris, valid, ok = _kites_many(g)
+    candidates.append((tris, valid, valid.sum(axis=1), ok, "four-sided kites"))
+    # a candidate with a coordinate that is not finite (the scalar code's
+    # decisions on it are the same, but has_sliver's NaN rule is not copied)
+    defer = ~tame
+    for tris, valid, _, ok, _ in candidates:
+        defer |= ok & ~(np.isfinite(tris).all(axis=(2, 3)) | ~valid).all(axis=1)
+    # rank (has a sliver, number of triangles) as one integer; a candidate
+    # replaces the best only when strictly lower, as in the scalar loop
+    best = np.full(k, -1)
+    best_rank = np.full(k, np.iinfo(np.int64).max)
+    for j, (tris, valid, count, ok, _) in enumerate(candidates):
+        rank = np.where(_has_sliver_many(tris, ok & ~defer, valid), 1000, 0) + count
+        better = ok & ~defer & (rank < best_rank)
+        best[better] = j
+        best_rank[better] = rank[better]
+    out: list = [None] * k
+    for j, (tris, valid, count, _, name) in enumerate(candidates):
+        rows = np.flatnonzero(best == j)
+        if not len(rows):
+            continue
+        flat = tris[rows][valid[rows]].reshape(-1).tolist()
+        it = iter(flat)
+        corners = iter(list(zip(it, it, strict=True)))
+        triangles = list(zip(corners, corners, corners, strict=True))
+        ends = np.cumsum(count[rows]).tolist()
+        start = 0
+        for row, end in zip(rows.tolist(), ends, strict=True):
+            out[row] = (triangles[start:end], name, ())
+            start = end
+    return out, defer
