@@ -323,3 +323,16 @@ def cgshop_instances(
 
     for f in cgshop_files(categories):
         yield f.name.split(".")[0], read_region(f)
+
+
+def assembled(region):
+    """The mesh as stage 2 assembles it, with its protected points (collapse alone)."""
+    from nonobtuse.packing import pack
+    from nonobtuse.region import as_region
+    from nonobtuse.triangulation import assemble
+
+    reg = as_region(region)
+    pts, tris, kinds, _ = assemble(pack(reg))
+    protected = np.zeros(len(pts), bool)
+    protected[: reg.n_vertices + len(reg.points)] = True
+    return reg, pts, np.asarray(tris, dtype=np.int64), np.asarray(kinds, dtype=object), protected

@@ -13,11 +13,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapes
+from shapes import assembled
 
 import nonobtuse
-from nonobtuse.packing import pack
-from nonobtuse.region import as_region
-from nonobtuse.triangulation import assemble
 from nonobtuse.triangulation import collapse as col
 from nonobtuse.triangulation import simplify as simp
 
@@ -99,15 +97,6 @@ def test_first_fit_without_searches_is_the_plain_loop():
     want, _ = plain_first_fit(a, b, stars, alive.copy(), [None] * len(a))
     got = col._first_fit(a, b, first, tri_of, alive.copy())
     assert got.tolist() == want and len(want) > 10
-
-
-def assembled(region):
-    """The mesh as stage 2 assembles it, with its protected points (collapse alone)."""
-    reg = as_region(region)
-    pts, tris, kinds, _ = assemble(pack(reg))
-    protected = np.zeros(len(pts), bool)
-    protected[: reg.n_vertices + len(reg.points)] = True
-    return reg, pts, np.asarray(tris, dtype=np.int64), np.asarray(kinds, dtype=object), protected
 
 
 @pytest.fixture(scope="module")

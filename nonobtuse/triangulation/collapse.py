@@ -48,6 +48,14 @@ is >= 0 (:func:`_centres`):
 * two tight corners or more: the crossing of the first two bisectors (for
   tangency points of one disk, its centre).
 
+Before any search, the linear conditions alone (:func:`_linear_empty`): where
+the strips over the edges (and, on a bisector, the sides of Q) have no common
+point even when widened by :data:`PRUNE_MARGIN`, certified by a Farkas
+combination, the search cannot succeed and is skipped, which changes no bit
+of the output.  That is about 47 % of the searches (67 000 of 142 000 on
+``simple_polygon(10000, 0)``: two thirds of the searches on a bisector, 37 %
+of those in the plane), and saves 11 % of the pass's CPU time.
+
 The new point's coordinates are whatever doubles the search gives; what
 decides is :func:`~.simplify._shapely`, simplify's own test of its triangles
 (nonobtuse up to rounding, the slack capped at :data:`~.simplify.SLACK_CAP`),
@@ -60,8 +68,9 @@ Cost: per round O(candidates * d**3) for the removals' programme (simplify's
 batches) and O(pairs * d * STEPS) for the search, on the stars that changed,
 rounds shrinking by about a fifth each.  On the mesh that stage 2 assembles
 for ``benchmarks/common.simple_polygon(10000, 0)`` (320 000 triangles) about
-15 CPU seconds: a third in the search (four fifths of it on the pairs that
-find no point), a third in the removals' programme, the rest bookkeeping.
+15 CPU seconds before the skip, 12.6 after: a quarter in the search (more
+than half of it still on the pairs that find no point: those that fail on
+the angles at w), a third in the removals' programme, the rest bookkeeping.
 Memory: the big per-round tables (the pairs' polygons, their coordinates,
 the search's (rows, K, D) temporaries) are built by blocks of rows, and only
 for the pairs that may still collapse.
@@ -713,15 +722,12 @@ def _centres_of(xe, ye, count, seeds_x, seeds_y):
     wx, wy = np.zeros(s), np.zeros(s)
     score = np.full(s, -np.inf)
     size = np.maximum(xe.max(axis=1) - xe.min(axis=1), ye.max(axis=1) - ye.min(axis=1))
-    # the inward bisector at every corner: the left normal of the sum of the unit edges
-    # in and out (the difference of the unit vectors to the next and the previous
-    # corner), well defined at a straight angle too
-    with np.errstate(divide="ignore", invalid="ignore"):
-        nx = ex / elen + px / plen
-        ny = ey / elen + py / plen
-        blen = np.sqrt(nx * nx + ny * ny)
-        bx, by = -ny / blen, nx / blen
-    free = np.flatnonzero(n_tight == 0)
+    bx, by = _bisectors(ex, ey, elen, px, py, plen)
+    # the problems whose linear conditions alone leave w no room need no search
+    hopeless = np.zeros(s, bool)
+    if _PRUNE:
+        hopeless = _hopeless_of(xe, ye, tight, (ex, ey, elen), prev, (bx, by))
+    free = np.flatnonzero((n_tight == 0) & ~hopeless)
     if len(free):
         a = (xe[free], ye[free], ex[free], ey[free], elen[free], real[free])
 
@@ -734,7 +740,7 @@ def _centres_of(xe, ye, count, seeds_x, seeds_y):
         start = np.stack([sx[rows, k], sy[rows, k]], axis=1)
         pos, best = _maximise(plane, start, 0.25 * size[free], _PLANE, GOOD)
         wx[free], wy[free], score[free] = pos[:, 0], pos[:, 1], best
-    line = np.flatnonzero(n_tight == 1)
+    line = np.flatnonzero((n_tight == 1) & ~hopeless)
     if len(line):
         rows = np.arange(len(line))
         c = tight[line].argmax(axis=1)
@@ -773,6 +779,190 @@ def _centres_of(xe, ye, count, seeds_x, seeds_y):
         wy[cross] = np.where(ok, q1y + t1 * d1y, 0.0)
         score[cross] = np.where(ok, 0.0, -np.inf)
     return wx, wy, score
+
+
+#: skip the searches that :func:`_linear_empty` shows cannot succeed (off: every one runs)
+_PRUNE = True
+#: the linear conditions are relaxed by this much, relative to the polygon's size, before a
+#: search is skipped: far more than the rounding of the search's scores
+PRUNE_MARGIN = 1e-9
+#: and by this much relative to the coordinates' magnitude (their rounding when w - q is formed)
+_PRUNE_ROUNDING = 1e-12
+#: a certificate's constant must be below this, times its weights, to count (its own rounding)
+_PRUNE_EPS = 1e-12
+#: a bound on |w - o| (and |t|) in the units of :func:`_linear_empty`: w lies in Q, whose
+#: corners are within 0.71 of the bounding box's centre o
+_REACH = 2.0
+#: rows of the elimination's (rows, D, D) tables at a time
+_PRUNE_BLOCK = 512
+
+
+def _linear_empty(xe, ye, tight, edges, prev, bisectors):
+    """(S,) whether no w meets the linear conditions of a nonobtuse fan: the search would fail.
+
+    A fan triangle (w, a, b) on edge ab of Q has angles <= pi/2 at a and b and
+    is counter-clockwise only if w lies in the strip over ab and left of it:
+    three half-planes per edge (those of the angles at a tight corner c, which
+    :func:`_fan_score` leaves out, are left out here too).  Every candidate
+    that the search scores >= 0 meets them up to rounding, so where even their
+    relaxation by :data:`PRUNE_MARGIN` is empty the search cannot succeed, and
+    skipping it changes nothing.  Leaving some out only relaxes them further.
+
+    * One tight corner: w = q_c + t b_c, the three rows per edge an interval
+      in t.
+    * No tight corner: the strips alone (the rows left of the edges add almost
+      nothing: on the problems of ``simple_polygon(10000, 0)`` 38 of 34 400,
+      for 60 % more time), by Fourier-Motzkin: y eliminated from the pairs of
+      a lower and an upper bound on y (of a strip's two rows, one is each),
+      then an interval in x.
+
+    Either way an empty interval is only believed through its certificate
+    (Farkas): a nonnegative combination of the relaxed rows whose w terms
+    cancel and whose constant is negative (:func:`_empty_interval`), sound
+    whatever the rounding of the search for it.  ``xe``, ``ye`` (S, D + 1) as
+    :func:`_wrapped`, ``tight`` (S, D), ``edges`` (ex, ey, length), ``prev``
+    and ``bisectors`` (bx, by) (S, D) as :func:`_centres_of` has them; rows
+    with two tight corners or more are not asked about (False).  Cost O(D) per
+    problem with a tight corner, O(D**2) without.
+    """
+    s, d = tight.shape
+    out = np.zeros(s, bool)
+    if not s:
+        return out
+    ex, ey, elen = edges
+    real = elen > 0  # (the padding's edges have none)
+    # positions relative to the bounding box's centre, in units of its size
+    lo_x, hi_x = xe.min(axis=1), xe.max(axis=1)
+    lo_y, hi_y = ye.min(axis=1), ye.max(axis=1)
+    size = np.maximum(np.maximum(hi_x - lo_x, hi_y - lo_y), 1e-300)
+    ox, oy = 0.5 * (lo_x + hi_x), 0.5 * (lo_y + hi_y)
+    big = np.maximum(np.abs(xe).max(axis=1), np.abs(ye).max(axis=1))
+    delta = (PRUNE_MARGIN + _PRUNE_ROUNDING * big / size)[:, None]
+    x = (xe - ox[:, None]) / size[:, None]
+    y = (ye - oy[:, None]) / size[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ux, uy = np.where(real, ex / elen, 0.0), np.where(real, ey / elen, 0.0)
+    ax, ay = x[:, :-1], y[:, :-1]
+    # the relaxed rows n . w + c >= 0 (unit normals; 0, 1 where there is none): the angle
+    # at a (n = u), the angle at b (n = -u)
+    c_a = np.where(real, delta - (ux * ax + uy * ay), 1.0)
+    c_b = np.where(real, delta + ux * x[:, 1:] + uy * y[:, 1:], 1.0)
+    n_tight = tight.sum(axis=1)
+    rows = np.flatnonzero(n_tight == 1)
+    if len(rows):
+        ct = tight[rows].argmax(axis=1)
+        at = np.arange(len(rows))
+        # w = q + t b (normalised): alpha t + gamma >= 0, without the angles at c
+        qx, qy = x[rows, ct, None], y[rows, ct, None]
+        dx, dy = bisectors[0][rows, ct, None], bisectors[1][rows, ct, None]
+        vx, vy = ux[rows], uy[rows]
+        along = vx * dx + vy * dy  # u . b
+        at_q = vx * qx + vy * qy  # u . q
+        across = vx * dy - vy * dx  # (-uy, ux) . b
+        c_left = np.where(real[rows], delta[rows] + vy * ax[rows] - vx * ay[rows], 1.0)
+        alpha = np.concatenate([along, -along, across], axis=1)
+        gamma = np.concatenate(
+            [at_q + c_a[rows], c_b[rows] - at_q, vx * qy - vy * qx + c_left], axis=1
+        )
+        for col, k in ((ct, 0), (prev[rows, ct], 1)):
+            alpha[at, k * d + col] = 0.0
+            gamma[at, k * d + col] = 1.0
+        out[rows] = _empty_interval(alpha, gamma)
+    free = np.flatnonzero(n_tight == 0)
+    if len(free):
+        # of a strip's two rows, the lower bound on y (ny >= 0): (lx, ly, lc); the upper
+        # one is (-lx, -ly, kc)
+        up = uy[free] >= 0
+        lx = np.where(up, ux[free], -ux[free])
+        ly = np.abs(uy[free])
+        lc = np.where(up, c_a[free], c_b[free])
+        kc = np.where(up, c_b[free], c_a[free])
+        for st in range(0, len(free), _PRUNE_BLOCK):
+            b = slice(st, st + _PRUNE_BLOCK)
+            out[free[b]] = _empty_strips(lx[b], ly[b], lc[b], kc[b])
+    return out
+
+
+def _empty_strips(lx, ly, lc, kc):
+    """(S,) whether the strips lx x + ly y + lc >= 0 >= lx x + ly y - kc have no common point.
+
+    Fourier-Motzkin on y (ly >= 0): the lower bound of strip i and the upper
+    bound of strip k give ly_k row_i + ly_i row_k, free of y exactly (the
+    multipliers' products cancel), with weights of at most 1 each; these pairs
+    (S, D, D) are every row that the elimination keeps (a strip with ly = 0
+    comes back times the other's ly).  Then :func:`_empty_interval` in x.
+    """
+    s = len(lx)
+    wi, wk = ly[:, None, :], ly[:, :, None]  # ly_k for row i, ly_i for row k
+    alpha = wi * lx[:, :, None]
+    alpha -= wk * lx[:, None, :]
+    gamma = wi * lc[:, :, None]
+    gamma += wk * kc[:, None, :]
+    return _empty_interval(alpha.reshape(s, -1), gamma.reshape(s, -1), weight=2.0)
+
+
+def _empty_interval(alpha, gamma, weight=1.0):
+    """(S,) whether the rows alpha x + gamma >= 0 (S, K) have no common x, certified.
+
+    The largest lower bound m and the smallest upper bound n are found in
+    floating point, then believed only if -alpha_n row_m + alpha_m row_n,
+    whose x terms cancel exactly, has a constant below -:data:`_PRUNE_EPS`
+    times its weights (each row's at most ``weight`` of the relaxed first
+    rows); a single row whose constant is below that and its x term's reach
+    (:data:`_REACH`) is a certificate too.
+    """
+    eps = _PRUNE_EPS * weight
+    single = (gamma + np.abs(alpha) * _REACH < -eps).any(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound = -gamma / alpha
+    rows = np.arange(len(alpha))
+    m = np.where(alpha > 0, bound, -np.inf).argmax(axis=1)
+    n = np.where(alpha < 0, bound, np.inf).argmin(axis=1)
+    am, an = alpha[rows, m], alpha[rows, n]
+    both = (am > 0) & (an < 0)
+    lhs = -an * gamma[rows, m] + am * gamma[rows, n]
+    return single | (both & (lhs < eps * (an - am)))
+
+
+def _bisectors(ex, ey, elen, px, py, plen):
+    """(bx, by) (P, D) the unit inward bisector at every corner.
+
+    The left normal of the sum of the unit edges in and out (the difference of
+    the unit vectors to the next and the previous corner), well defined at a
+    straight angle too.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        nx = ex / elen + px / plen
+        ny = ey / elen + py / plen
+        blen = np.sqrt(nx * nx + ny * ny)
+        return -ny / blen, nx / blen
+
+
+def _hopeless_of(xe, ye, tight, edges, prev, bisectors):
+    """(S,) :func:`_linear_empty` on the rows with at most one tight corner, False elsewhere."""
+    out = np.zeros(len(xe), bool)
+    few = np.flatnonzero(tight.sum(axis=1) <= 1)
+    if len(few):
+        out[few] = _linear_empty(
+            xe[few],
+            ye[few],
+            tight[few],
+            tuple(t[few] for t in edges),
+            prev[few],
+            tuple(t[few] for t in bisectors),
+        )
+    return out
+
+
+def _hopeless(xe, ye, count):
+    """(S,) the convex polygons (:func:`_wrapped`) whose search :func:`_centres_of` skips.
+
+    As it decides (its turns, tight corners and bisectors), whatever :data:`_PRUNE`.
+    """
+    (sine, cosine), (ex, ey, elen), (px, py, plen), prev = _turns(xe, ye, count)
+    tight = np.isfinite(sine) & (sine < TIGHT) & (cosine > 0)
+    bx, by = _bisectors(ex, ey, elen, px, py, plen)
+    return _hopeless_of(xe, ye, tight, (ex, ey, elen), prev, (bx, by))
 
 
 def _fan_ok(xe, ye, count, wx, wy):
