@@ -294,6 +294,15 @@ SHAPES: dict[str, Callable[[], Region]] = {
 }
 
 
+#: the shapes the tests of the passes after stage 2 (simplify, collapse) run on
+MESH_PASS_SHAPES: dict[str, Callable[[], Region]] = {
+    "comb": comb,
+    "star": lambda: star(3, 24),
+    "five_holes": five_holes,
+    "point_holes": point_holes,
+    "offset_1e6": offset_1e6,
+}
+
 # --------------------------------------------------------------------------
 # CG:SHOP 2025 instances
 # --------------------------------------------------------------------------

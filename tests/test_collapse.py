@@ -159,15 +159,9 @@ def mesh_of(region):
 
 
 @pytest.mark.parametrize("source", ["assembled", "simplified"])
-@pytest.mark.parametrize("shape", ["comb", "star", "five_holes", "point_holes", "offset_1e6"])
+@pytest.mark.parametrize("shape", list(shapes.MESH_PASS_SHAPES))
 def test_collapse_keeps_meshes_valid_and_removes_many_triangles(shape, source):
-    region = {
-        "comb": shapes.comb,
-        "star": lambda: shapes.star(3, 24),
-        "five_holes": shapes.five_holes,
-        "point_holes": shapes.point_holes,
-        "offset_1e6": shapes.offset_1e6,
-    }[shape]()
+    region = shapes.MESH_PASS_SHAPES[shape]()
     given, protected = (assembled_of if source == "assembled" else mesh_of)(region)
     after = col.collapse(*given, protected)
     check_mesh(region, given, after, protected)

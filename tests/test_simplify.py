@@ -460,15 +460,9 @@ def test_boundary_sweep_in_batches_matches_one_by_one(seed, monkeypatch):
         assert np.array_equal(got[4], one_by_one[4])
 
 
-@pytest.mark.parametrize("shape", ["comb", "star", "five_holes", "point_holes", "offset_1e6"])
+@pytest.mark.parametrize("shape", list(shapes.MESH_PASS_SHAPES))
 def test_pairs_keep_meshes_nonobtuse_and_remove_more(shape):
-    region = {
-        "comb": shapes.comb,
-        "star": lambda: shapes.star(3, 24),
-        "five_holes": shapes.five_holes,
-        "point_holes": shapes.point_holes,
-        "offset_1e6": shapes.offset_1e6,
-    }[shape]()
+    region = shapes.MESH_PASS_SHAPES[shape]()
     mesh = nonobtuse.triangulate(region, simplify=False)
     protected = np.zeros(mesh.n_points, bool)
     protected[: region.n_vertices + len(region.points)] = True

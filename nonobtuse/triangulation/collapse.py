@@ -446,23 +446,7 @@ def _fans(xy, tri_array, by_point, first, points, d):
     tk, pos = by_point[slots] // 3, by_point[slots] % 3
     x = tri_array[tk, (pos + 1) % 3]
     y = tri_array[tk, (pos + 2) % 3]
-    srt = np.sort(x, axis=1)
-    good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)
-    meets = y[:, :, None] == x[:, None, :]
-    heads = ~meets.any(axis=1)
-    good &= heads.sum(axis=1) == 1
-    rows = np.arange(len(points))
-    slot = np.zeros((len(points), d), dtype=np.intp)
-    slot[:, 0] = heads.argmax(axis=1)
-    next_slot = meets.argmax(axis=2)
-    for step in range(1, d):
-        good &= meets[rows, slot[:, step - 1]].any(axis=1)
-        slot[:, step] = next_slot[rows, slot[:, step - 1]]
-    path = np.concatenate(
-        [np.take_along_axis(x, slot, axis=1), y[rows, slot[:, -1]][:, None]], axis=1
-    )
-    srt = np.sort(path, axis=1)
-    good &= (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+    good, path = simp._chain_paths(x, y)
     a, b = xy[path[:, 0]], xy[path[:, -1]]
     abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
     wx, wy = xy[points, 0] - a[:, 0], xy[points, 1] - a[:, 1]
