@@ -40,7 +40,6 @@ STAGE_COLUMNS = [
     Column("holes_s", "holes s", ".3f"),
     Column("subdivision_s", "subdivision s", ".3f"),
     Column("triangulation_s", "triangulation s", ".3f"),
-    Column("assembly_s", "assembly s", ".3f"),
     Column("seconds", "total s", ".3f"),
     Column("verify_s", "verify s", ".3f"),
     Column("triangles_per_vertex", "tri/vertex", ".2f"),
@@ -71,7 +70,7 @@ def stage_columns(rows, trace: bool = False) -> list[Column]:
     extra = []
     for r in rows:
         extra += [s for s in r.get("stages", ()) if s not in common.STAGES and s not in extra]
-    at = [c.key for c in STAGE_COLUMNS].index("assembly_s") + 1
+    at = [c.key for c in STAGE_COLUMNS].index("triangulation_s") + 1
     columns = STAGE_COLUMNS[:at] + [Column(f"{s}_s", f"{s} s", ".3f") for s in extra]
     columns += STAGE_COLUMNS[at:]
     return [c for c in columns if c.key != "traced_mib" or trace]

@@ -542,41 +542,23 @@ EXCESS_TOL = 1e-10
 STAGES = ("corners", "holes", "subdivision", "triangulation")
 
 
-def stage_times(rec) -> tuple[dict[str, float], float]:
-    """Seconds per stage of a stopped TimingRecorder, and the assembly time.
-
-    Assembly is the tail of the 'triangulation' stage after its last event
-    (building the mesh arrays, and the Triangulation if no stage follows); it
-    is taken off 'triangulation'.
-    """
-    from nonobtuse.frames.events import StageStarted
-
-    stages = rec.stage_times()
-    ends = rec.times[1:] + [rec.stopped]
-    starts = [k for k, e in enumerate(rec.events) if isinstance(e, StageStarted)]
-    assembly = 0.0
-    for a, b in zip(starts, starts[1:] + [len(rec.events)], strict=True):
-        if rec.events[a].stage == "triangulation":
-            assembly += ends[b - 1] - rec.times[b - 1]
-    if "triangulation" in stages:
-        stages["triangulation"] -= assembly
-    return stages, assembly
-
-
 def triangulate_case(region: Region, trace: bool = False) -> dict[str, Any]:
     """Triangulate and verify ``region``: sizes, quality, stage times and memory.
 
     Stage times come from a :class:`~nonobtuse.frames.history.TimingRecorder`
-    (see :func:`stage_times`): ``<stage>_s`` for every stage it reports
-    ('corners', 'holes', 'subdivision', 'triangulation' and any later one),
-    their names in ``stages``, and ``assembly_s``.  ``rss_mib`` is the growth
-    of the peak resident set during triangulate and verify; ``traced_mib``
-    (only with ``trace``) the tracemalloc peak of a second, traced run.
+    that takes only the stage marks (``stages_only``: the run builds no event
+    stream, so time and memory are those of a plain ``triangulate``):
+    ``<stage>_s`` for every stage it reports ('corners', 'holes',
+    'subdivision', 'triangulation', which includes merging the regions'
+    triangles into one mesh, and any later one), their names in ``stages``.
+    ``rss_mib`` is the growth of the peak resident set during triangulate and
+    verify; ``traced_mib`` (only with ``trace``) the tracemalloc peak of a
+    second, traced run.
     """
     import nonobtuse
     from nonobtuse.frames.history import TimingRecorder
 
-    rec = TimingRecorder()
+    rec = TimingRecorder(stages_only=True)
 
     def run():
         mesh = nonobtuse.triangulate(region, recorder=rec)
@@ -586,7 +568,7 @@ def triangulate_case(region: Region, trace: bool = False) -> dict[str, Any]:
     rss0 = maxrss_mib()
     m = measure(run)
     mesh = m.value
-    stages, assembly = stage_times(rec)
+    stages = rec.stage_times()
     v = measure(mesh.verify)
     cert = v.value
     n = region_size(region)
@@ -596,7 +578,6 @@ def triangulate_case(region: Region, trace: bool = False) -> dict[str, Any]:
         **{f"{stage}_s": stages.get(stage, 0.0) for stage in STAGES},
         **{f"{stage}_s": t for stage, t in stages.items()},
         "stages": list(stages),
-        "assembly_s": assembly,
         "verify_s": v.seconds,
         "rss_mib": maxrss_mib() - rss0,
         "points": mesh.n_points,

@@ -119,8 +119,12 @@ def load_points(spec) -> np.ndarray:
     return pts
 
 
-def _progress_recorder():
-    """A TimingRecorder that drives a tqdm bar on stderr when stderr is a terminal."""
+def _progress_recorder(stages_only=False):
+    """A TimingRecorder that drives a tqdm bar on stderr when stderr is a terminal.
+
+    ``stages_only`` when no :class:`History` is wanted: the bar then shows the
+    stages, and the run builds no event stream (over a gigabyte at 10**5 vertices).
+    """
     from .frames.events import StageStarted
     from .frames.history import TimingRecorder
 
@@ -138,7 +142,7 @@ def _progress_recorder():
             bar.set_description(event.stage, refresh=False)
         bar.update(1)
 
-    rec = TimingRecorder(tick if bar is not None else None)
+    rec = TimingRecorder(tick if bar is not None else None, stages_only=stages_only)
     rec.bar = bar
     return rec
 
@@ -245,7 +249,7 @@ def cmd_mesh(args) -> int:
     _check_png(args.png)
     regions, instance = load_regions(args.input)
     points = load_points(args.points) if args.points else None
-    rec = _progress_recorder()
+    rec = _progress_recorder(stages_only=True)
     t0 = time.perf_counter()
     tri = _triangulate_named(args.input, regions, rec, points=points)
     wall = time.perf_counter() - t0

@@ -185,3 +185,24 @@ def test_thin():
     t = h.thin(7)
     assert len(t) == 7 and t[0] == 0 and t[-1] == n - 1
     assert h.thin(1) == [n - 1]
+
+
+@pytest.mark.parametrize("name", ["l-shape", "holes", "points"])
+def test_stages_only_recorder_gets_the_marks_alone(name):
+    """A stages-only recorder: the same mesh, only the stage marks, the same stages."""
+    from nonobtuse.frames.history import TimingRecorder
+
+    region = examples.get(name)
+    rec = TimingRecorder(stages_only=True)
+    tri = certified(nonobtuse.triangulate(region, recorder=rec))
+    ref = nonobtuse.triangulate(region)
+    np.testing.assert_array_equal(tri.points, ref.points)
+    np.testing.assert_array_equal(tri.triangles, ref.triangles)
+    assert {type(e) for e in rec.events} == {StageStarted, MeshSimplified}
+    assert [e.stage for e in rec.events if isinstance(e, StageStarted)] == list(STAGES)
+    assert list(rec.stage_times()) == list(STAGES)
+    # the full recorder of the same run reports the same summary
+    full = TimingRecorder()
+    nonobtuse.triangulate(region, recorder=full)
+    assert [e for e in full.events if isinstance(e, StageStarted | MeshSimplified)] == rec.events
+    assert len(full.events) > len(rec.events)

@@ -4,6 +4,11 @@ Each stage takes an optional ``recorder``; when it is None (the default) the
 stages skip building events altogether, so recording costs nothing.  A
 recorder is anything with an ``emit(event)`` method.  Events are small frozen
 dataclasses in algorithm order, enough to rebuild every intermediate state.
+
+A recorder with a true ``stages_only`` attribute gets only the stage marks
+(:class:`StageStarted`, :class:`MeshSimplified`): the stages then build no
+other event, so timing a big run costs what running it costs (at 10**5
+vertices the full stream is two million events and over a gigabyte).
 """
 
 from __future__ import annotations
@@ -97,6 +102,17 @@ class MeshSimplified(Event):
 
     points: int
     triangles: int
+
+
+def detailed(recorder):
+    """``recorder`` if it takes every event, else None (None or ``stages_only``).
+
+    The stages build their detail events only for the recorder this returns;
+    stage marks go to ``recorder`` itself.
+    """
+    if recorder is None or getattr(recorder, "stages_only", False):
+        return None
+    return recorder
 
 
 class NullRecorder:

@@ -65,11 +65,15 @@ class TimingRecorder(ListRecorder):
 
     ``times[i]`` is ``time.perf_counter()`` at event ``i``; ``started`` is
     the time the recorder was made and ``stop()`` marks the end.  An optional
-    ``callback(event)`` is called on every event (a progress bar, say).
+    ``callback(event)`` is called on every event (a progress bar, say).  With
+    ``stages_only`` the stages send only their marks (see
+    :func:`~nonobtuse.frames.events.detailed`): :meth:`stage_times` at no cost
+    in time or memory, but no :class:`History` to rebuild.
     """
 
-    def __init__(self, callback=None):
+    def __init__(self, callback=None, *, stages_only=False):
         super().__init__()
+        self.stages_only = bool(stages_only)
         self.times: list[float] = []
         self.started = time.perf_counter()
         self.stopped: float | None = None

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConstructionError
-from ..frames.events import DiskPlaced, RegionClosed, RegionCreated, StageStarted
+from ..frames.events import DiskPlaced, RegionClosed, RegionCreated, StageStarted, detailed
 from ..geometry.constructions import point_on_segment
 from .arcpolygon import Side, SideArrays, arc_polygon_area, split_side
 from .corners import (
@@ -986,7 +986,8 @@ def pack(region, *, recorder=None, tighten=True) -> Packing:
     from ..region import as_region
 
     region = as_region(region)
-    b = _Builder(region, recorder, tighten)
+    # the builder emits the detail events, only to a recorder that wants them
+    b = _Builder(region, detailed(recorder), tighten)
     if recorder is not None:
         recorder.emit(StageStarted("corners"))
     rings, corner_regions, edge_regions = _corners(b)

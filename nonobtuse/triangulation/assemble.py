@@ -17,7 +17,13 @@ from itertools import chain
 import numpy as np
 
 from ..errors import ConstructionError
-from ..frames.events import DiskPlaced, RegionClassified, RegionTriangulated, StageStarted
+from ..frames.events import (
+    DiskPlaced,
+    RegionClassified,
+    RegionTriangulated,
+    StageStarted,
+    detailed,
+)
 from ..geometry.constructions import point_on_segment
 from .common import Obj, orient
 from .corner import triangulate_corner
@@ -191,9 +197,9 @@ def assemble(packing, *, recorder=None):
     recorder the events are those of a region-by-region merge, in that order
     (also when a region fails: the regions before it, then its classification).
     """
-    rec = recorder is not None
-    if rec:
+    if recorder is not None:
         recorder.emit(StageStarted("triangulation"))
+    rec = detailed(recorder) is not None
     results = []  # (triangles, construction, extra disks) of each region
     cases = []
     failure = None
