@@ -7,6 +7,7 @@ subdivision (:mod:`.subdivide`), and returns a frozen :class:`Packing`.
 
 from __future__ import annotations
 
+import gc
 import heapq
 import math
 from collections import deque
@@ -813,17 +814,51 @@ def _admissible(sides):
     return all(s.disk is None or s.sweep < TWO_PI - 1e-9 for s in sides)
 
 
-def _stage2(b: _Builder, regions):
+def _stage2(b: _Builder, regions, quads=None):
     """Stage 2's triangulation of final regions, all at once (triangles None where none applies).
 
     The results are kept for the assembly (:attr:`Packing.constructions`); the
     four-sided regions are triangulated together, in numpy batches, with the
     very results of the region-by-region constructions
-    (:func:`.assemble.triangulate_sides_many`).
+    (:func:`.assemble.triangulate_sides_many`; ``quads``: their sides' arrays,
+    see there).
     """
     from ..triangulation.assemble import triangulate_sides_many
 
-    return triangulate_sides_many(regions, b.disk_array, b.edge_start, b.edge_end, b.edge_normal)
+    return triangulate_sides_many(
+        regions, b.disk_array, b.edge_start, b.edge_end, b.edge_normal, quads
+    )
+
+
+def _level_checks(table: SideArrays, rows, sizes):
+    """:func:`_admissible` of a level's regions, and their sides' arrays for :func:`_stage2`.
+
+    Region i's sides are rows ``rows[at[i]:at[i] + sizes[i]]`` of ``table``
+    (``at`` the running sum of ``sizes``), whose values are the :class:`Side`
+    objects' own: a side's object is its disk or its edge (an arc's edge is
+    always -1, a straight side's disk None), as ``table.obj`` says.  Returns
+    (admissible, four) masks and the ``quads`` of the admissible four-sided
+    regions, in order.
+    """
+    sizes = np.asarray(sizes, dtype=np.int64)
+    small = sizes <= 4
+    # the regions of at most four sides, their rows padded to four with their last
+    at = (np.cumsum(sizes) - sizes)[small]
+    k = np.arange(4)
+    grid = at[:, None] + np.minimum(k, sizes[small][:, None] - 1)
+    real = k < sizes[small][:, None]
+    r = rows[grid]
+    obj = table.obj[r]
+    arc = table.is_arc[r]
+    ok = np.all(~real | ~arc | (table.sweep[r] < TWO_PI - 1e-9), axis=1)
+    for i, j in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)):
+        ok &= ~(real[:, j] & (obj[:, i] == obj[:, j]))
+    admissible = np.zeros(len(sizes), bool)
+    admissible[small] = ok
+    four = admissible & (sizes == 4)
+    sel = four[small]
+    quads = (~arc[sel], np.where(arc[sel], obj[sel], -1 - obj[sel]), table.start[r[sel]])
+    return admissible, four, quads
 
 
 def _awkward_side(sides):
@@ -852,6 +887,20 @@ def _subdivide(b: _Builder, big, big_id):
     more by the disk tangent to that side and its two neighbours; the two
     three-sided pieces always triangulate and the four-sided one is retried.
     """
+    # The levels make millions of small objects (sides, pieces, rows) and no
+    # reference cycles: the cyclic collector's full passes over all of them cost
+    # a tenth of the time (simple_polygon 10^4) and free nothing.
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _subdivide_levels(b, big, big_id)
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _subdivide_levels(b: _Builder, big, big_id):
+    """:func:`_subdivide`'s levels, one after the other."""
     final: list[tuple[tuple[Side, ...], int, Any]] = []
     b.extra_splits = 0
     guard = 0
@@ -865,11 +914,21 @@ def _subdivide(b: _Builder, big, big_id):
         queue.clear()
         done: dict[int, Any] = {}
         jobs, prefer = [], []
-        admissible = [_admissible(sides) for sides, _, _ in level]
+        level_sizes = [len(sides) for sides, _, _ in level]
+        if table is None:
+            admissible = [_admissible(sides) for sides, _, _ in level]
+            checked = [i for i, m in enumerate(level_sizes) if admissible[i] and m == 4]
+            quads = None
+        else:
+            # the level's sides are rows of `table`: the checks read them there
+            level_rows = gather_rows([spec for _, spec, _ in level])
+            adm, four, quads = _level_checks(table, level_rows, level_sizes)
+            admissible = adm.tolist()
+            checked = np.nonzero(four)[0].tolist()
         # stage 2 on the level's four-sided regions together (no disk is added
         # before the level's checks are done)
-        checked = [i for i, (sides, _, _) in enumerate(level) if admissible[i] and len(sides) == 4]
-        results = dict(zip(checked, _stage2(b, [level[i][0] for i in checked]), strict=True))
+        regions = [level[i][0] for i in checked]
+        results = dict(zip(checked, _stage2(b, regions, quads), strict=True))
         for i, (sides, _, _) in enumerate(level):
             p = None
             if admissible[i]:
@@ -887,8 +946,10 @@ def _subdivide(b: _Builder, big, big_id):
         if table is None:
             arr = b.arrays(big)
         else:
-            arr = table.take(gather_rows([level[i][1] for i in jobs]))
-        sizes = [len(level[i][0]) for i in jobs]
+            pick = np.zeros(len(level), bool)
+            pick[jobs] = True
+            arr = table.take(level_rows[np.repeat(pick, level_sizes)])
+        sizes = [level_sizes[i] for i in jobs]
         offsets = np.concatenate(([0], np.cumsum(sizes, dtype=np.int64)))
         found = find_split_disks(arr, offsets, [m <= 4 for m in sizes], prefer, many=True)
         new_sides: list[Side] = []

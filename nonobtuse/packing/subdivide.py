@@ -39,7 +39,15 @@ from scipy.spatial import Delaunay, cKDTree
 
 from ..errors import ConstructionError
 from ..geometry.constructions import apollonius_many
-from .arcpolygon import Side, SideArrays, SideDistances, cw_angle, disk_boxes, split_side
+from .arcpolygon import (
+    TWO_PI,
+    Side,
+    SideArrays,
+    SideDistances,
+    cw_angle,
+    disk_boxes,
+    split_side,
+)
 
 #: relative tolerance for a tangency (a disk touching a fourth side)
 TANGENT_TOL = 1e-9
@@ -60,6 +68,13 @@ MANY_MARGIN = 0.05
 MANY_SHARE = 10
 #: ... validated this many at a time (see :func:`_many_disks`)
 MANY_CHUNK = 512
+#: :func:`_triangulate` may run qhull in a second thread (see :func:`_split_point`)
+THREADS = True
+#: :func:`_triangulate` uses a second thread for at least this much work per thread
+#: (in samples; a polygon costs :data:`THREAD_CALL_COST` more) ...
+THREAD_MIN_COST = 4000
+#: ... counting this many samples' worth of fixed cost per qhull call
+THREAD_CALL_COST = 40
 
 
 def _rings(offsets):
@@ -125,16 +140,69 @@ def _triangulate(pts, cuts):
     One qhull call per polygon, in local coordinates (far from the origin
     qhull loses digits).  (One call for many small polygons, each in a cell
     of a grid, is no faster: qhull's cost per point grows with the input.)
+    scipy runs qhull without the GIL, so a round of many polygons is split in
+    two runs of consecutive polygons of about equal cost, the second one in a
+    thread (:func:`_split_point`); the triangles are the same, in polygon
+    order, whatever the split.  (Measured on simple_polygon 10^4's rounds,
+    2 cores shared with other work: wall 0.6-0.75 of one thread's at loads
+    of 2 and 6-8, 1.0 (median of 12, 0.75-1.25) at a load of 5; the same CPU.)
     Returns (local samples, origin of each polygon, triangles as rows of ``pts``).
     """
     npts = np.diff(cuts)
     origins = np.add.reduceat(pts, cuts[:-1], axis=0) / npts[:, None]
     local = pts - np.repeat(origins, npts, axis=0)
-    tris = []
-    for q in range(len(npts)):
-        tri = Delaunay(local[cuts[q] : cuts[q + 1]], qhull_options="Qbb Qc Qz Q12").simplices
-        tris.append(tri + cuts[q])
+    half = _split_point(npts) if THREADS else None
+    if half is None:
+        tris = _delaunay_run(local, cuts, 0, len(npts))
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        # a pool per call (a thread start is a few tens of microseconds): one made
+        # at import would not survive a fork
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            later = pool.submit(_delaunay_run, local, cuts, half, len(npts))
+            tris = _delaunay_run(local, cuts, 0, half)
+            tris += later.result()
     return local, origins, np.concatenate(tris)
+
+
+def _delaunay_run(local, cuts, lo, hi):
+    """Triangles (as rows of ``local``) of the polygons ``lo:hi`` of :func:`_triangulate`."""
+    out = []
+    for q in range(lo, hi):
+        tri = Delaunay(local[cuts[q] : cuts[q + 1]], qhull_options="Qbb Qc Qz Q12").simplices
+        out.append(tri + cuts[q])
+    return out
+
+
+def _split_point(npts, cores=None):
+    """Where :func:`_triangulate` splits its polygons (sample counts ``npts``) in two
+    runs, or None to run them all in this thread.
+
+    Only with two cores (``cores``, by default those this process may use) and
+    at least :data:`THREAD_MIN_COST` of work in each run; a polygon costs
+    about :data:`THREAD_CALL_COST` samples' worth of fixed overhead (qhull's
+    set-up) plus its samples.
+    """
+    if (_cores() if cores is None else cores) < 2 or len(npts) < 2:
+        return None
+    cost = np.cumsum(np.asarray(npts, dtype=np.int64) + THREAD_CALL_COST)
+    # the first polygon that takes the first run to half the cost closes it
+    half = int(np.searchsorted(cost, 0.5 * cost[-1])) + 1
+    half = min(max(half, 1), len(npts) - 1)
+    if min(cost[half - 1], cost[-1] - cost[half - 1]) < THREAD_MIN_COST:
+        return None
+    return half
+
+
+def _cores():
+    """CPU cores this process may run on."""
+    import os
+
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
 
 
 def _initial_counts(arr: SideArrays):
@@ -671,17 +739,37 @@ def split_polygon(sides, arr: SideArrays, disk_index, disk, touch, first=0):
     Each piece runs from one tangency point to the next along the polygon and
     closes with the arc of the new disk between them (clockwise around it).
     The polygon's arrays are rows ``first``.. of ``arr``.  Returns (pieces,
-    tangency points).
+    tangency points).  The numbers are those of :func:`tangency_point`,
+    :func:`.split_side` and :func:`.cw_angle`, as Python floats; each
+    tangency point's direction from the disk's centre is found once, for the
+    arcs on both sides of it.  Cost: O(m) list work, a few microseconds per
+    tangency.
     """
-    x = (disk[0], disk[1])
-    r = disk[2]
+    # the points lie on the touched sides: the radius is not needed
+    x0, x1 = disk[0], disk[1]
     touch = sorted(int(j) for j in touch)
-    points = [tangency_point(arr, first + j, x, r) for j in touch]
-    halves = []
-    for j, t in zip(touch, points, strict=True):
-        centre = tuple(arr.centre[first + j]) if arr.is_arc[first + j] else None
-        halves.append(split_side(sides[j], t, centre))
     k = len(touch)
+    points: list[tuple[float, float]] = []
+    centres: list[tuple[float, float] | None] = []
+    for j in touch:
+        # tangency_point, the same operations in the same order, on Python floats
+        # (``item``: numpy scalars are slow)
+        row = first + j
+        if arr.is_arc.item(row):
+            o0, o1 = arr.centre.item(row, 0), arr.centre.item(row, 1)
+            d = math.hypot(x0 - o0, x1 - o1)
+            rho = arr.radius.item(row)
+            points.append((o0 + rho * (x0 - o0) / d, o1 + rho * (x1 - o1) / d))
+            centres.append((o0, o1))
+        else:
+            u0, u1 = arr.normal.item(row, 0), arr.normal.item(row, 1)
+            sx, sy = arr.start.item(row, 0), arr.start.item(row, 1)
+            s = (x0 - sx) * u0 + (x1 - sy) * u1
+            points.append((x0 - s * u0, x1 - s * u1))
+            centres.append(None)
+    halves = [split_side(sides[j], points[q], centres[q]) for q, j in enumerate(touch)]
+    # cw_angle(x, tb, ta) is the difference of the two points' directions from x
+    angles = [math.atan2(t[1] - x1, t[0] - x0) for t in points]
     pieces = []
     for q in range(k):
         a, b = touch[q], touch[(q + 1) % k]
@@ -689,7 +777,8 @@ def split_polygon(sides, arr: SideArrays, disk_index, disk, touch, first=0):
         body = [halves[q][1]]
         body += sides[a + 1 : b] if a < b else sides[a + 1 :] + sides[:b]
         body.append(halves[(q + 1) % k][0])
-        body.append(Side(disk_index, -1, tb, ta, cw_angle(x, tb, ta) or 2 * math.pi))
+        sweep = (angles[(q + 1) % k] - angles[q]) % TWO_PI
+        body.append(Side(disk_index, -1, tb, ta, sweep or TWO_PI))
         pieces.append(body)
     return pieces, points
 

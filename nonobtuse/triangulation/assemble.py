@@ -95,7 +95,7 @@ def triangulate_sides(sides, holds_vertex, disks, edge_start, edge_end, edge_nor
     return _triangulate(objs, tangency_points(sides), holds_vertex, on_edge)
 
 
-def triangulate_sides_many(regions, disks, edge_start, edge_end, edge_normal):
+def triangulate_sides_many(regions, disks, edge_start, edge_end, edge_normal, quads=None):
     """:func:`triangulate_sides` of many regions (none holding a vertex of P), in order.
 
     The four-sided regions, nearly all of stage 1's final regions, go through
@@ -103,28 +103,56 @@ def triangulate_sides_many(regions, disks, edge_start, edge_end, edge_normal):
     straight sides; it gives the very results of the scalar constructions, or
     leaves a region to them; every other region, and those of a pattern with
     fewer than :data:`.four_sided.BATCH_MIN` regions, is triangulated on its own.
+
+    ``quads``, optional: the four-sided regions' sides as arrays, row i for
+    ``regions[i]`` (rows of other regions are not read): ``(lines, index,
+    starts)``, whether each side is straight (k, 4), its edge or disk (k, 4)
+    and where it starts (k, 4, 2), the very values of the :class:`.Side`
+    objects (stage 1 has them in its side tables), which saves reading them
+    one by one.
     """
     out: list = [None] * len(regions)
-    groups: dict[tuple[bool, ...], list[int]] = {}
-    for i, sides in enumerate(regions):
-        if len(sides) == 4:
-            groups.setdefault(tuple(s.disk is None for s in sides), []).append(i)
-    # a small batch costs more than its regions one by one
-    groups = {k: v for k, v in groups.items() if len(v) >= BATCH_MIN}
+    four = np.array([len(sides) == 4 for sides in regions], dtype=bool)
+    if quads is None:
+        lines = np.array(
+            [
+                [s.disk is None for s in sides] if f else [False] * 4
+                for sides, f in zip(regions, four, strict=True)
+            ],
+            dtype=bool,
+        ).reshape(-1, 4)
+    else:
+        lines = np.asarray(quads[0], dtype=bool).reshape(-1, 4)
+    # the patterns of straight sides in order of first appearance, each with its regions
+    code = lines @ np.array([1, 2, 4, 8])
+    code[~four] = -1
+    kinds, first = np.unique(code, return_index=True)
+    groups: dict[tuple[bool, ...], np.ndarray] = {}
+    for c in kinds[np.argsort(first)].tolist():
+        members = np.nonzero(code == c)[0]
+        # a small batch costs more than its regions one by one
+        if c >= 0 and len(members) >= BATCH_MIN:
+            groups[tuple(bool(c >> k & 1) for k in range(4))] = members
     rows = np.asarray(disks, dtype=np.float64)
     batches = []
-    for lines, members in groups.items():
+    for pattern, members in groups.items():
+        if quads is None:
+            sel = [regions[i] for i in members.tolist()]
+            index = np.array(
+                [[s.edge if s.disk is None else s.disk for s in sides] for sides in sel],
+                dtype=np.int64,
+            ).reshape(-1, 4)
+            ts = np.array([[s.start for s in sides] for sides in sel], dtype=np.float64)
+        else:
+            index = np.asarray(quads[1], dtype=np.int64)[members]
+            ts = np.asarray(quads[2], dtype=np.float64)[members]
         # a line's disk row and a disk's edge row are placeholders (row 0): not read
-        which = np.array(
-            [[(s.edge, 0) if s.disk is None else (0, s.disk) for s in regions[i]] for i in members],
-            dtype=np.int64,
-        ).reshape(-1, 4, 2)
-        ts = np.array([[s.start for s in regions[i]] for i in members], dtype=np.float64)
-        d = rows[which[..., 1]] if len(rows) else np.zeros((len(members), 4, 3))
-        edges = which[..., 0]
-        batches.append((lines, d[..., :2], d[..., 2], ts, edge_start[edges], edge_end[edges]))
+        line = np.array(pattern)
+        d = rows[np.where(line, 0, index)] if len(rows) else np.zeros((len(members), 4, 3))
+        edges = np.where(line, index, 0)
+        batches.append((pattern, d[..., :2], d[..., 2], ts, edge_start[edges], edge_end[edges]))
     for members, res in zip(groups.values(), triangulate_four_groups(batches), strict=True):
-        for i, r in zip(members, res, strict=True):
+        for i, r in zip(members.tolist(), res, strict=True):
             out[i] = r
     for i, sides in enumerate(regions):
         if out[i] is None:
