@@ -51,13 +51,24 @@ SHAPES = {
 
 
 def bits(result):
-    """A result as comparable bits: construction, extra disks, every coordinate's pattern."""
+    """A result as comparable bits: construction, extra disks, every coordinate's pattern.
+
+    The batched constructions give a region's triangles as a read-only float64
+    array (T, 3, 2), the scalar ones as a list of triangles of pairs of Python
+    floats: the form is checked, then the triangles compared by the bit
+    patterns of their doubles, in order (so -0.0 is not 0.0).
+    """
     tris, name, extra = result
     if tris is None:
         return None, name, extra
-    xy = np.array(tris, dtype=np.float64).reshape(-1)
-    kinds = {(type(t), type(t[0]), type(t[0][0])) for t in tris}
-    return name, tuple(extra), type(tris), kinds, xy.view(np.uint64).tobytes()
+    if isinstance(tris, np.ndarray):
+        assert tris.dtype == np.float64 and tris.shape[1:] == (3, 2)
+        assert not tris.flags.writeable
+    else:
+        assert type(tris) is list
+        assert {(type(t), type(t[0]), type(t[0][0])) for t in tris} == {(tuple, tuple, float)}
+    xy = np.array(tris, dtype=np.float64).reshape(-1, 3, 2)
+    return name, tuple(extra), xy.shape, xy.view(np.uint64).tobytes()
 
 
 def four_sided_regions(packing):
@@ -152,8 +163,10 @@ def test_batch_is_the_scalar_construction(packing, move, batch_min):
             assert want[0] is None
             continue
         answered += 1
+        assert isinstance(res[0], np.ndarray)
         assert bits(res) == bits(want)
-        assert res == want
+        assert res[0].tolist() == [[list(p) for p in t] for t in want[0]]
+        assert res[1:] == want[1:]
     # moved, tangencies hold up to rounding, and a few regions may find nothing
     assert answered == len(regions) if move == "as is" else answered >= 0.9 * len(regions)
 

@@ -99,7 +99,10 @@ class Packing:
     edge_end: np.ndarray
     edge_normal: np.ndarray
     #: stage 2 results already computed while checking regions (region index ->
-    #: (triangles, construction, extra disks)); assembly reuses them
+    #: (triangles, construction, extra disks)); assembly reuses them.  The
+    #: batched four-sided regions' triangles are read-only float64 arrays
+    #: (T, 3, 2) (:func:`.four_sided.triangulate_four_many`), the others lists
+    #: of triangles of pairs of floats; the same doubles either way
     constructions: dict = field(default_factory=dict, repr=False)
     #: number of sides of the arc polygon A once the holes are joined
     big_sides: int = 0

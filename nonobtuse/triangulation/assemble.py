@@ -12,6 +12,7 @@ Points are merged by their exact coordinates.
 from __future__ import annotations
 
 import math
+from array import array
 from itertools import chain
 
 import numpy as np
@@ -228,7 +229,15 @@ def assemble(packing, *, recorder=None):
     if recorder is not None:
         recorder.emit(StageStarted("triangulation"))
     rec = detailed(recorder) is not None
-    results = []  # (triangles, construction, extra disks) of each region
+    given = np.concatenate(
+        (
+            np.asarray(packing.vertices, np.float64).reshape(-1, 2),
+            np.asarray(packing.region.points, np.float64).reshape(-1, 2),
+        )
+    )
+    corners = _CornerRows(given)
+    made = []  # (number of triangles, construction, extra disks) of each region
+    results = []  # the regions' results themselves, for the events only
     cases = []
     failure = None
     triangulate = _region_triangulator(packing)
@@ -243,29 +252,25 @@ def assemble(packing, *, recorder=None):
                     f"no nonobtuse triangulation found for remainder region {q} "
                     f"({region.n_sides} sides)"
                 )
-            results.append(res)
+            # a scalar result's corners are copied now, so that its tuples go
+            # with it (all of them at once: some 14 MB at 10^4 vertices)
+            corners.add(res[0])
+            made.append((len(res[0]), res[1], res[2]))
+            if rec:
+                results.append(res)
     except Exception as exc:
         if not rec:
             raise
         failure = exc
-    counts = [len(tris) for tris, _, _ in results]
-    corners = np.fromiter(
-        chain.from_iterable(chain.from_iterable(chain.from_iterable(r[0] for r in results))),
-        np.float64,
-        count=6 * sum(counts),
-    ).reshape(-1, 2)
-    given = np.concatenate(
-        (
-            np.asarray(packing.vertices, np.float64).reshape(-1, 2),
-            np.asarray(packing.region.points, np.float64).reshape(-1, 2),
-        )
-    )
-    every = np.concatenate((given, corners))
+    # the objects made for the scalar constructions are not needed for the merge
+    del triangulate
+    counts = [count for count, _, _ in made]
+    every = corners.rows()
     first, ids = first_seen(every)
     points = every[first]
     triangles = ids[len(given) :].reshape(-1, 3)
-    kinds = np.repeat(np.array([name for _, name, _ in results], dtype=object), counts)
-    extra = [d for _, _, disks in results for d in disks]
+    kinds = np.repeat(np.array([name for _, name, _ in made], dtype=object), counts)
+    extra = [d for _, _, disks in made for d in disks]
     if rec:
         # region q's new points are those first met among its corners
         offsets = len(given) + 3 * np.concatenate(([0], np.cumsum(counts, dtype=np.int64)))
@@ -283,6 +288,42 @@ def assemble(packing, *, recorder=None):
         kinds,
         np.array(extra, dtype=np.float64).reshape(-1, 3),
     )
+
+
+class _CornerRows:
+    """The corners of the regions' triangles, region by region: one array (m, 2) at the end.
+
+    The rows start with the points ``given``.  A region's triangles are an
+    array (T, 3, 2) (the batched constructions of
+    :func:`.four_sided.triangulate_four_many`), kept as a block (a view: the
+    packing holds it anyway), or a list of triangles of pairs of Python floats
+    (the scalar constructions), whose floats are appended at once to a buffer
+    of doubles (``array('d')``, 8 bytes each), so that the tuples need not
+    outlive their region.  :meth:`rows` joins the blocks and buffers in order:
+    the very doubles, as one ``np.fromiter`` over all the tuples gave them.
+    """
+
+    def __init__(self, given):
+        self.blocks = [np.asarray(given, dtype=np.float64).reshape(-1, 2)]
+        self.run = array("d")  # the scalar results' floats since the last block
+
+    def add(self, triangles):
+        if isinstance(triangles, np.ndarray):
+            self._close_run()
+            self.blocks.append(triangles.reshape(-1, 2))
+        else:
+            self.run.extend(chain.from_iterable(chain.from_iterable(triangles)))
+
+    def _close_run(self):
+        if len(self.run):
+            self.blocks.append(np.frombuffer(self.run, dtype=np.float64).reshape(-1, 2))
+            self.run = array("d")
+
+    def rows(self):
+        """All the rows, in order (the collector is empty after)."""
+        self._close_run()
+        blocks, self.blocks = self.blocks, []
+        return np.concatenate(blocks)
 
 
 def _emit_regions(recorder, packing, results, cases, new, points, triangles):
@@ -322,8 +363,8 @@ def first_seen(xy):
     a handful among millions) are regrouped exactly by a lexicographic sort.
     """
     n = len(xy)
-    rows = np.arange(n, dtype=np.int64)
     if n == 0:
+        rows = np.arange(n, dtype=np.int64)
         return rows, rows
     # adding 0.0 turns -0.0 into 0.0 and changes no other double, so equal
     # coordinates have equal bits
@@ -331,8 +372,13 @@ def first_seen(xy):
     bits = bits.view(np.uint64)
     bx, by = bits[:, 0], bits[:, 1]
     rep = _representatives(bx, by, _mix(bx, by))
-    first = np.flatnonzero(rep == rows)
-    number = np.cumsum(rep == rows, dtype=np.int64) - 1
+    # the merge's arrays are some 50 bytes a row at their peak: each goes as
+    # soon as it is not needed
+    del bits, bx, by
+    is_first = rep == np.arange(n, dtype=np.int64)
+    first = np.flatnonzero(is_first)
+    number = np.cumsum(is_first, dtype=np.int64)
+    number -= 1
     return first, number[rep]
 
 
@@ -341,7 +387,8 @@ def _mix(bx, by):
 
     Unsigned array arithmetic wraps modulo 2**64, as the finaliser wants.
     """
-    h = bx * np.uint64(0x9E3779B97F4A7C15) + by
+    h = bx * np.uint64(0x9E3779B97F4A7C15)
+    h += by
     h ^= h >> np.uint64(31)
     h *= np.uint64(0xBF58476D1CE4E5B9)
     h ^= h >> np.uint64(27)
@@ -351,24 +398,54 @@ def _mix(bx, by):
 
 
 def _representatives(bx, by, h):
-    """For every row, the first row with the same (bx, by): the head of its group."""
+    """For every row, the first row with the same (bx, by): the head of its group.
+
+    ``h`` holds the rows' 64-bit hashes; it is overwritten (the sort is done in
+    it, so that the merge's largest arrays are not doubled).
+    """
     n = len(bx)
     shift = np.uint64(max(1, (n - 1).bit_length()))
     # hash in the high bits, row in the low: sorting orders each group by row
-    packed = np.sort(((h >> shift) << shift) | np.arange(n, dtype=np.uint64))
-    order = (packed & ((np.uint64(1) << shift) - np.uint64(1))).astype(np.int64)
-    key = packed >> shift
+    # (the packed values are distinct, so any sort gives the same order)
+    packed = h
+    packed >>= shift
+    packed <<= shift
+    packed |= np.arange(n, dtype=np.uint64)
+    packed.sort()
+    order = (packed & ((np.uint64(1) << shift) - np.uint64(1))).view(np.int64)
+    packed >>= shift  # now the groups' keys
     head = np.ones(n, dtype=bool)
-    head[1:] = key[1:] != key[:-1]
-    heads = order[np.maximum.accumulate(np.where(head, np.arange(n), 0))]
+    np.not_equal(packed[1:], packed[:-1], out=head[1:])
+    # each sorted position's group start (np.where(head, arange, 0), accumulated in place)
+    start = np.arange(n, dtype=np.int64)
+    start *= head
+    np.maximum.accumulate(start, out=start)
+    heads = order[start]
+    del start
     rep = np.empty(n, dtype=np.int64)
     rep[order] = heads
-    clash = (bx[order] != bx[heads]) | (by[order] != by[heads])
+    del heads
+    # rows whose pattern is not their head's: rep[order] is heads, so this is
+    # the clash of the sorted rows, read in the rows' order
+    clash = _clashes(bx, by, rep)
     if clash.any():
+        clash = clash[order]
         group = np.cumsum(head) - 1
         redo = order[np.isin(group, group[clash])]
         rep[redo] = _representatives_exact(bx[redo], by[redo], redo)
     return rep
+
+
+def _clashes(bx, by, rep, block=1 << 20):
+    """Rows whose (bx, by) is not their representative's, a block of rows at a time.
+
+    Blocks keep the gathered copies small (they would be four arrays of n).
+    """
+    out = np.empty(len(rep), dtype=bool)
+    for s in range(0, len(rep), block):
+        r = rep[s : s + block]
+        out[s : s + block] = (bx[s : s + block] != bx[r]) | (by[s : s + block] != by[r])
+    return out
 
 
 def _representatives_exact(bx, by, rows):

@@ -339,6 +339,23 @@ def _as_points(a):
     return [tuple(p) for p in np.asarray(a).reshape(-1, 2).tolist()]
 
 
+def _as_triangles(tris):
+    """Triangles (an array (T, 3, 2) or the scalar code's list) as a list of tuples of pairs.
+
+    The same doubles: ``tolist`` gives each float64 as the Python float of equal value.
+    """
+    if not isinstance(tris, np.ndarray):
+        return list(tris)
+    return [(tuple(a), tuple(b), tuple(c)) for a, b, c in tris.tolist()]
+
+
+def _triangle_array(tris):
+    """The batched results' form of triangles: a read-only float64 array (T, 3, 2)."""
+    out = np.array(tris, dtype=np.float64).reshape(-1, 3, 2)
+    out.flags.writeable = False
+    return out
+
+
 def _nonobtuse_at_many(a, b, c, where):
     """:func:`.common.nonobtuse_at` for arrays of points (k, 2), at the rows ``where``.
 
@@ -690,10 +707,14 @@ def triangulate_four_many(lines, centres, radii, ts, edge_a, edge_b):
     Returns
     -------
     A list of k results ``(triangles, construction, extra disks)``, each the
-    very one :func:`triangulate_four_sided` gives (the same doubles, lists and
-    tuples), or None where the scalar function must decide: a region no power
-    fan and no kites take and no centring disk helps, or one with a huge or
-    non-finite coordinate.  The candidates are ranked as there (slivers last,
+    very one :func:`triangulate_four_sided` gives but for the triangles' form:
+    a read-only float64 array (T, 3, 2) of its triangles' very doubles, in
+    order (a slice of one array per batch and construction: 16 bytes a
+    corner, where a tuple of two Python floats takes 104 and a triangle's
+    tuple 64 more; those tuples were most of stage 1's live memory), or None
+    where the scalar function must decide: a region no power fan and no kites
+    take and no centring disk helps, or one with a huge or non-finite
+    coordinate.  The candidates are ranked as there (slivers last,
     then fewest triangles; the first of equals); the scalar one skips
     candidates that cannot win, which does not change the choice.  Cost: O(k)
     numpy work, plus the scalar functions on the few angles and slacks numpy
@@ -814,12 +835,13 @@ def _centring_many(regions):
                 one, two = done[q, a, 0], done[q, a, 1]
                 if one is None or two is None:
                     continue
-                tris = one[0] + two[0]
+                # ranked on tuples, by the scalar _cost itself (C* regions are few)
+                tris = _as_triangles(one[0]) + _as_triangles(two[0])
                 rank = _cost(tris)
                 if cost is None or rank < cost:
                     c, rc = stars[q, a]
                     best, cost = (tris, "four-sided centring disk", ((c[0], c[1], rc),)), rank
-        out.append(best)
+        out.append(None if best is None else (_triangle_array(best[0]), *best[1:]))
     return out
 
 
@@ -867,13 +889,14 @@ def _four_many(g: _Regions):
         rows = np.flatnonzero(best == j)
         if not len(rows):
             continue
-        flat = tris[rows][valid[rows]].reshape(-1).tolist()
-        it = iter(flat)
-        corners = iter(list(zip(it, it, strict=True)))
-        triangles = list(zip(corners, corners, corners, strict=True))
+        # the chosen triangles of these rows, row after row, in one compact array
+        # (8 bytes a coordinate, where tuples of Python floats took some 60); a
+        # row's result is a slice of it, read-only as the scalar code's tuples
+        chosen = tris[rows][valid[rows]]
+        chosen.flags.writeable = False
         ends = np.cumsum(count[rows]).tolist()
         start = 0
         for row, end in zip(rows.tolist(), ends, strict=True):
-            out[row] = (triangles[start:end], name, ())
+            out[row] = (chosen[start:end], name, ())
             start = end
     return out, defer
