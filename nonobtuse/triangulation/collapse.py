@@ -68,9 +68,17 @@ Cost: per round O(candidates * d**3) for the removals' programme (simplify's
 batches) and O(pairs * d * STEPS) for the search, on the stars that changed,
 rounds shrinking by about a fifth each.  On the mesh that stage 2 assembles
 for ``benchmarks/common.simple_polygon(10000, 0)`` (320 000 triangles) about
-15 CPU seconds before the skip, 12.6 after: a quarter in the search (more
-than half of it still on the pairs that find no point: those that fail on
-the angles at w), a third in the removals' programme, the rest bookkeeping.
+15 CPU seconds before the skip, 12.7 after, 10.1 once the numpy kernels read
+their tables flat with ``np.take`` (a row or pair-of-indices gather is 3 to 7
+times slower), reduce short axes column by column (:func:`~.simplify._across`)
+and leave out tests already made (the ears after two tips): a third in the
+search (more than half of it still on the pairs that find no point: those
+that fail on the angles at w), a third in the removals' programme, the rest
+bookkeeping.  No repeated work across rounds is left to save: of the 2.4
+million polygons the removals solve there, 0.2 % have been solved before
+(same corners, same coordinates), and solving the removals a gain at a time,
+each only where no move taken before has replaced a triangle of its polygon,
+leaves out 14 % of them, no more than the extra calls' fixed costs.
 Memory: the big per-round tables (the pairs' polygons, their coordinates,
 the search's (rows, K, D) temporaries) are built by blocks of rows, and only
 for the pairs that may still collapse.
@@ -189,11 +197,11 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
     r_gain, r_u, r_v, r_new = [], [], [], []
     for _, parts in sorted(by_size.items()):
         u, v, corners, gain = (np.concatenate([g[k] for g in parts]) for k in range(4))
-        found, new = simp._solve_polygons(xy, corners)
+        found, new = simp._solve_polygons(xy, corners, as_array=True)
         r_gain.append(gain[found])
         r_u.append(u[found])
         r_v.append(v[found])
-        r_new += new
+        r_new.append(new)
     del polygons, by_size
     r_gain, r_u, r_v = (
         np.concatenate(t) if t else np.zeros(0, dtype=np.intp) for t in (r_gain, r_u, r_v)
@@ -203,11 +211,14 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
     r_gain, r_u, r_v = r_gain[order], r_u[order], r_v[order]
     tri_of = rows[by_point // 3]
     alive = np.ones(len(tri_array), dtype=bool)
-    added: list[int] = []
+    # the new triangles of the removals, flat (3 (d - 2) corners each, in found order)
+    r_flat = np.concatenate([t.reshape(-1) for t in r_new] or [np.zeros(0, np.int64)])
+    r_len = np.concatenate([np.full(len(t), t.shape[1]) for t in r_new] or [np.zeros(0, np.intp)])
+    r_start = np.cumsum(r_len) - r_len
+    del r_new
     # the removals that save more than a collapse can, first
     split = int(np.searchsorted(-r_gain, -1))
-    for w in _first_fit(r_u[:split], r_v[:split], first, tri_of, alive).tolist():
-        added.extend(r_new[order[w]])
+    taken = order[_first_fit(r_u[:split], r_v[:split], first, tri_of, alive)]
     dead = np.zeros(n, bool)
     dead[tri_array[~alive].ravel()] = True
     # a fan needs four corners at least and a convex polygon
@@ -247,8 +258,13 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
         resolve=lambda moves: search(what[moves]),
     )
     fans_taken = what[won[m_kind[won] == 1]].tolist()
-    for w in what[won[m_kind[won] == 0]].tolist():
-        added.extend(r_new[w])
+    taken = np.concatenate([taken, what[won[m_kind[won] == 0]]])
+    # their corners, in the order they were taken
+    lens = r_len[taken]
+    ends = np.cumsum(lens)
+    added = r_flat[
+        np.repeat(r_start[taken] - ends + lens, lens) + np.arange(ends[-1] if len(ends) else 0)
+    ]
     fans_of = np.array(fans_taken, dtype=np.intp)
     # the fans (q_i-1, q_i, w) of the collapses, w = n, n + 1, ... in their order
     ring, size = corners[fans_of], count[fans_of]
@@ -257,7 +273,7 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
     centre = np.broadcast_to(n + np.arange(len(fans_of))[:, None], ring.shape)
     real = i < size[:, None]
     new = np.stack([prev[real], ring[real], centre[real]], axis=1)
-    added_tris = np.concatenate([np.array(added, dtype=np.int64).reshape(-1, 3), new])
+    added_tris = np.concatenate([added.astype(np.int64).reshape(-1, 3), new])
     m, k = len(tri_array), len(added_tris)
     xy = np.concatenate([xy, np.stack([wx[fans_of], wy[fans_of]], axis=1)])
     fixed = np.concatenate([protected, np.zeros(len(fans_of), bool)])
@@ -346,17 +362,21 @@ def _first_fit(a, b, first, tri_of, alive, known=None, resolve=None):
         won.append(np.flatnonzero(win))
         open_ &= ~win
         open_[ent_move[~alive[ent_tri]]] = False
-    # the rest one by one, in order (every answer is known)
-    cut = np.flatnonzero(np.diff(ent_move)) + 1
+    # the rest one by one, in order (every answer is known), on Python lists: the
+    # moves left are open, so all their triangles are alive but those taken here
     tail = []
-    for k, tris in zip(
-        ent_move[np.concatenate([[0], cut])].tolist() if len(ent_move) else [],
-        np.split(ent_tri, cut) if len(ent_move) else [],
-        strict=True,
-    ):
-        if alive[tris].all():
-            alive[tris] = False
-            tail.append(k)
+    if len(ent_move):
+        cut = (np.flatnonzero(np.diff(ent_move)) + 1).tolist()
+        tris = ent_tri.tolist()
+        gone: set[int] = set()
+        for k, lo, hi in zip(
+            ent_move[[0, *cut]].tolist(), [0, *cut], [*cut, len(tris)], strict=True
+        ):
+            mine = tris[lo:hi]
+            if gone.isdisjoint(mine):
+                gone.update(mine)
+                tail.append(k)
+        alive[np.fromiter(gone, dtype=np.intp, count=len(gone))] = False
     won.append(np.array(tail, dtype=np.intp))
     return np.sort(np.concatenate(won))
 
@@ -428,7 +448,7 @@ def _pair_polygons(deg, link, dirty):
     at = np.full(len(deg), -1, dtype=np.intp)
     at[cands] = np.arange(len(cands))
     degrees = np.append(deg[cands], 0)  # [-1]: not a candidate
-    links = link[cands]
+    links = link.take(cands, axis=0)
     groups = []
     for start in range(0, len(cands), simp._BLOCK):
         a, t = np.nonzero(links[start : start + simp._BLOCK] >= 0)
@@ -444,10 +464,11 @@ def _fans(xy, tri_array, by_point, first, points, d):
     """
     slots = first[points][:, None] + np.arange(d)[None, :]
     tk, pos = by_point[slots] // 3, by_point[slots] % 3
-    x = tri_array[tk, (pos + 1) % 3]
-    y = tri_array[tk, (pos + 2) % 3]
+    flat = np.ascontiguousarray(tri_array).reshape(-1)  # (read with np.take)
+    x = flat.take(3 * tk + (pos + 1) % 3)
+    y = flat.take(3 * tk + (pos + 2) % 3)
     good, path = simp._chain_paths(x, y)
-    a, b = xy[path[:, 0]], xy[path[:, -1]]
+    a, b = simp._coords(xy, path[:, 0]), simp._coords(xy, path[:, -1])
     abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
     wx, wy = xy[points, 0] - a[:, 0], xy[points, 1] - a[:, 1]
     span = abx * abx + aby * aby
@@ -469,16 +490,18 @@ def _boundary_pairs(deg, link, fans, dirty):
     size of (b, v, corners, 3, 1): the gains of a removal and of a collapse.
     """
     by_size: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+    link = np.ascontiguousarray(link)
+    flat, width = link.reshape(-1), link.shape[1]  # (read with np.take)
     for points, path in fans:
         d = path.shape[1] - 1
         for j in range(1, d):
             v = path[:, j]
             dv = deg[v]
             ok = (dv > 0) & (dirty[points] | dirty[v])
-            i = (link[v] == points[:, None]).argmax(axis=1)  # b's place in v's link
+            i = (link.take(v, axis=0) == points[:, None]).argmax(axis=1)  # b's place in v's link
             safe = np.maximum(dv, 1)
-            ok &= link[v, (i + 1) % safe] == path[:, j - 1]
-            ok &= link[v, (i - 1) % safe] == path[:, j + 1]
+            ok &= flat.take(v * width + (i + 1) % safe) == path[:, j - 1]
+            ok &= flat.take(v * width + (i - 1) % safe) == path[:, j + 1]
             for e in np.unique(dv[ok]).tolist():
                 if d + e - 3 > simp.MAX_PAIR:
                     continue
@@ -507,7 +530,7 @@ def _wrapped(xy, corners, count):
     cols = np.where(j < count[:, None], j, 0)
     ext = np.concatenate([corners, corners[:, :1]], axis=1)
     idx = np.take_along_axis(ext, cols, axis=1)
-    return xy[idx, 0], xy[idx, 1]
+    return xy[:, 0].take(idx), xy[:, 1].take(idx)
 
 
 def _convex_rows(xy, corners, count):
@@ -520,8 +543,8 @@ def _convex_rows(xy, corners, count):
         xe, ye = _wrapped(xy, corners[s : s + simp._BLOCK], count[s : s + simp._BLOCK])
         ok = np.flatnonzero(_convex(xe, ye, count[s : s + simp._BLOCK]))
         rows.append(ok + s)
-        xs.append(xe[ok])
-        ys.append(ye[ok])
+        xs.append(xe.take(ok, axis=0))
+        ys.append(ye.take(ok, axis=0))
     if not rows:
         e = np.zeros((0, corners.shape[1] + 1))
         return np.zeros(0, dtype=np.intp), e, e
@@ -559,7 +582,7 @@ def _turns(xe, ye, count):
 def _convex(xe, ye, count):
     """(P,) whether no corner turns right (beyond 1e-12, the rounding of a straight angle)."""
     (sine, cosine), *_ = _turns(xe, ye, count)
-    return ((sine >= -1e-12) & ((sine > 1e-12) | (cosine > 0))).all(axis=1)
+    return simp._across(np.logical_and, (sine >= -1e-12) & ((sine > 1e-12) | (cosine > 0)))
 
 
 def _fan_score(xe, ye, ex, ey, elen, real, wx, wy, skip_a=None, skip_b=None):
@@ -601,7 +624,8 @@ def _fan_score(xe, ye, ex, ey, elen, real, wx, wy, skip_a=None, skip_b=None):
     # (w on a corner or a padding edge gives 0 / 0, and a cross of 0)
     np.copyto(at_a, -np.inf, where=~(cross > 0))
     np.copyto(at_a, np.inf, where=~real[:, None, :])
-    return at_a.min(axis=2)
+    # (the sign of a zero score decides nothing: >= 0, and ties go to the first)
+    return simp._across(np.minimum, at_a)
 
 
 def _slivers(xe, ye, count, wx, wy):
@@ -618,6 +642,11 @@ def _slivers(xe, ye, count, wx, wy):
 
 #: candidates (problems times directions) that one block of the search scores
 _SEARCH_CELLS = 1 << 12
+
+
+def _rows_of(arrays, rows):
+    """The ``rows`` of each of ``arrays`` (``np.take``: several times faster than ``a[rows]``)."""
+    return [t.take(rows, axis=0) for t in arrays]
 
 
 def _blocked(evaluate, rows, cand):
@@ -649,16 +678,17 @@ def _maximise(evaluate, start, h, directions, good):
     for step in range(1, STEPS + 1):
         if not len(active):
             break
-        cand = pos[active, None, :] + h[active, None, None] * directions[None, :, :]
+        # (rows read with np.take: several times faster than pos[active])
+        cand = pos.take(active, axis=0)[:, None, :] + h.take(active)[:, None, None] * directions
         m = _blocked(evaluate, active, cand)
         k = m.argmax(axis=1)
-        got = m[np.arange(len(active)), k]
-        better = got > best[active]
+        got = m.ravel().take(np.arange(len(active)) * m.shape[1] + k)
+        better = got > best.take(active)
         up = active[better]
         pos[up] = cand[better, k[better]]
         best[up] = got[better]
         h[active[~better]] *= 0.5
-        score = best[active]
+        score = best.take(active)
         # a problem far from a nonobtuse fan after a few steps hardly ever gets there
         lost = (score < -HOPELESS / step) & (step >= 4)
         active = active[(score < good) & ~lost]
@@ -716,7 +746,7 @@ def _centres_of(xe, ye, count, seeds_x, seeds_y):
         a = (xe[free], ye[free], ex[free], ey[free], elen[free], real[free])
 
         def plane(rows, cand):
-            return _fan_score(*(t[rows] for t in a), cand[:, :, 0], cand[:, :, 1])
+            return _fan_score(*_rows_of(a, rows), cand[:, :, 0], cand[:, :, 1])
 
         sx, sy = seeds_x[free], seeds_y[free]
         k = _blocked(plane, np.arange(len(free)), np.stack([sx, sy], axis=2)).argmax(axis=1)
@@ -739,7 +769,7 @@ def _centres_of(xe, ye, count, seeds_x, seeds_y):
         def along(rows, cand):
             cx = qx[rows, None] + cand[:, :, 0] * dx[rows, None]
             cy = qy[rows, None] + cand[:, :, 0] * dy[rows, None]
-            return _fan_score(*(t[rows] for t in a), cx, cy, skip_a[rows], skip_b[rows])
+            return _fan_score(*_rows_of(a, rows), cx, cy, *_rows_of((skip_a, skip_b), rows))
 
         t0 = size[line][:, None] * (np.arange(8) + 0.5)[None, :] / 8
         k = _blocked(along, rows, t0[:, :, None]).argmax(axis=1)

@@ -86,6 +86,51 @@ _FEW = 32
 _BLOCK = 1 << 14
 
 
+#: a reduction over a last axis at most this long runs column by column (:func:`_across`)
+_NARROW = 16
+
+
+def _across(ufunc, a):
+    """``ufunc.reduce(a, axis=-1)`` for an exact ``ufunc`` (or, and, maximum, minimum).
+
+    Column by column where the last axis is short: numpy reduces a short
+    contiguous axis one row at a time, 3 to 5 times slower than the same
+    operations over columns.  The values are the same (each step is exact;
+    a maximum or minimum of +0 and -0 may come out with either sign, so the
+    floating-point ones are only used where the sign of a zero decides
+    nothing: on absolute values, and on the search's scores).
+    """
+    w = a.shape[-1]
+    if w < 2 or w > _NARROW or a.size < 48 * w * w:
+        # (and on few rows, where a call's fixed cost dominates: about 50 w rows)
+        return ufunc.reduce(a, axis=-1)
+    out = ufunc(a[..., 0], a[..., 1])
+    for j in range(2, w):
+        ufunc(out, a[..., j], out=out)
+    return out
+
+
+def _count(marked):
+    """``marked.sum(axis=-1)`` of a boolean array, column by column (as :func:`_across`)."""
+    w = marked.shape[-1]
+    if w > _NARROW or marked.size < 48 * w * w:
+        return marked.sum(axis=-1)
+    out = np.zeros(marked.shape[:-1], dtype=np.intp)
+    for j in range(w):
+        out += marked[..., j]
+    return out
+
+
+def _coords(xy, index):
+    """``xy[index]``, the rows of the (N, 2) coordinates: with ``np.take``, several times faster."""
+    return xy.take(index, axis=0)
+
+
+def _largest(x, y):
+    """(S,) the largest absolute coordinate of each row of x, y (S, d)."""
+    return np.maximum(_across(np.maximum, np.abs(x)), _across(np.maximum, np.abs(y)))
+
+
 def _by_blocks(fn, *arrays):
     """``fn(*arrays)`` on blocks of :data:`_BLOCK` rows, joined; each row's result is its own."""
     n = len(arrays[0])
@@ -291,7 +336,9 @@ class _Gon:
     corners off each; ``ears[e]`` the corners of the ear at corner e, ascending,
     and ``ear_rows`` its row in ``tri``; ``steps`` per diagonal length the diagonals (i, j),
     their apexes k and the rows of the triangles (i, k, j); ``sides`` per side
-    (e, e + 1) of the polygon its triangles with the other corners, each ascending.
+    (e, e + 1) of the polygon its triangles with the other corners, each ascending;
+    ``step_corners`` per step the corners i, k, j of its triangles, flat (rows of
+    ``steps``' (diagonals, apexes) tables one after the other).
     """
 
     tri: np.ndarray
@@ -300,6 +347,7 @@ class _Gon:
     ear_rows: np.ndarray
     steps: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
     sides: list[list[tuple[int, ...]]]
+    step_corners: list[tuple[np.ndarray, np.ndarray, np.ndarray]]
 
 
 @cache
@@ -321,10 +369,11 @@ def _gon(d):
         [tuple(sorted((e, (e + 1) % d, k))) for k in range(d) if (k - e) % d > 1] for e in range(d)
     ]
     ear_rows = row[tuple(np.array(ears).T)]
-    return _Gon(tri, others, ears, ear_rows, steps, sides)
+    step_corners = [tuple(tri[r.reshape(-1), c] for c in range(3)) for _, _, _, r in steps]
+    return _Gon(tri, others, ears, ear_rows, steps, sides, step_corners)
 
 
-def _solve_stars(corners):
+def _solve_stars(corners, ears=True):
     """:func:`_triangulate_star` for many polygons of the same size at once.
 
     ``corners`` is (S, d, 2).  Returns ``found``, the (F,) indices of the
@@ -339,13 +388,17 @@ def _solve_stars(corners):
     obtuse (:func:`_apart`), then the programme run with these two tests only
     (:func:`_feasible`); the corners inside triangles and the crossings, from
     a table of d**3 orientations a star, are looked at only for the stars
-    that pass.  Chunks of stars bound the memory.
+    that pass.  Chunks of stars bound the memory.  ``ears=False`` leaves the
+    ears out, for polygons that have two tips not side by side already
+    (:func:`_two_tips`): on those the test of the ears keeps 80 to 100 %, and
+    costs more than :func:`_feasible` spends on the few it drops (which
+    :func:`_feasible` rejects too: the ears of a triangulation it finds pass).
     """
     n_stars, d = corners.shape[0], corners.shape[1]
     chunk = max(1, _CHUNK // d**3)
     if n_stars > chunk:
         starts = range(0, n_stars, chunk)
-        parts = [_solve_stars(corners[s : s + chunk]) for s in starts]
+        parts = [_solve_stars(corners[s : s + chunk], ears) for s in starts]
         return (
             np.concatenate([found + s for (found, _), s in zip(parts, starts, strict=True)]),
             np.concatenate([triangles for _, triangles in parts]),
@@ -353,13 +406,14 @@ def _solve_stars(corners):
     gon = _gon(d)
     x, y = corners[:, :, 0], corners[:, :, 1]
     live = np.arange(n_stars)
-    if d > 3:
+    if d > 3 and ears:
         live = live[_two_apart(_shapely(x, y, gon.tri[gon.ear_rows]))]
     if len(live):
-        live = live[_feasible(x[live], y[live])]
+        live = live[_feasible(x.take(live, axis=0), y.take(live, axis=0))]
     if not len(live):
         return live, np.zeros((0, d - 2, 3), dtype=np.intp)
-    ok = _shapely(x[live], y[live], gon.tri) & _clear_of_star(corners[live])
+    x, y = x.take(live, axis=0), y.take(live, axis=0)
+    ok = _shapely(x, y, gon.tri) & _clear_of_star(corners.take(live, axis=0))
     feasible, apex = _programme(ok, d)
     return live[feasible], _unfold(apex[feasible], d)
 
@@ -374,20 +428,34 @@ def _feasible(x, y):
     """
     n_stars, d = x.shape
     gon = _gon(d)
-    size = np.maximum(np.abs(x).max(axis=1), np.abs(y).max(axis=1))
-    feasible = np.zeros((n_stars, d, d), dtype=bool)
+    size = _largest(x, y)
+    # the tables flat ((S, d * d), corners (S * d)), read and written with np.take and
+    # flat indices: the same entries as feasible[:, i, j], x[s, t], several times faster
+    feasible = np.zeros((n_stars, d * d), dtype=bool)
     idx = np.arange(d - 1)
-    feasible[:, idx, idx + 1] = True
-    for i, k, j, row in gon.steps:
-        cand = feasible[:, i[:, None], k] & feasible[:, k, j[:, None]]
-        s, a, b = np.nonzero(cand)
-        if len(s):
-            t = gon.tri[row[a, b]]
-            ti, tk, tj = t[:, 0], t[:, 1], t[:, 2]
-            good = _shapely_of(x[s, ti], y[s, ti], x[s, tk], y[s, tk], x[s, tj], y[s, tj], size[s])
-            cand[s[~good], a[~good], b[~good]] = False
-        feasible[:, i, j] = cand.any(axis=2)
-    return feasible[:, 0, d - 1]
+    feasible[:, idx * d + idx + 1] = True
+    xf, yf = x.ravel(), y.ravel()
+    for (i, k, j, _), corners in zip(gon.steps, gon.step_corners, strict=True):
+        cand = feasible.take(i[:, None] * d + k, axis=1)
+        cand &= feasible.take(k * d + j[:, None], axis=1)
+        flat = cand.reshape(-1)
+        at = np.flatnonzero(flat)
+        if len(at):
+            m = cand.shape[1] * cand.shape[2]
+            s = at // m
+            rest = at - s * m
+            ti, tk, tj = (s * d + c.take(rest) for c in corners)
+            flat[at] = _shapely_of(
+                xf.take(ti),
+                yf.take(ti),
+                xf.take(tk),
+                yf.take(tk),
+                xf.take(tj),
+                yf.take(tj),
+                size.take(s),
+            )
+        feasible[:, i * d + j] = _across(np.logical_or, cand)
+    return feasible[:, d - 1]
 
 
 def _programme(allowed, d):
@@ -399,15 +467,18 @@ def _programme(allowed, d):
     (0, d - 1) is feasible (S,), and ``apex`` (S, d, d).
     """
     n_stars = len(allowed)
-    feasible = np.zeros((n_stars, d, d), dtype=bool)
-    apex = np.zeros((n_stars, d, d), dtype=np.intp)
+    # flat tables, as in _feasible
+    feasible = np.zeros((n_stars, d * d), dtype=bool)
+    apex = np.zeros((n_stars, d * d), dtype=np.intp)
     idx = np.arange(d - 1)
-    feasible[:, idx, idx + 1] = True
+    feasible[:, idx * d + idx + 1] = True
     for i, k, j, row in _gon(d).steps:
-        cand = allowed[:, row] & feasible[:, i[:, None], k] & feasible[:, k, j[:, None]]
-        feasible[:, i, j] = cand.any(axis=2)
-        apex[:, i, j] = cand.argmax(axis=2) + i + 1
-    return feasible[:, 0, d - 1], apex
+        cand = allowed.take(row, axis=1)
+        cand &= feasible.take(i[:, None] * d + k, axis=1)
+        cand &= feasible.take(k * d + j[:, None], axis=1)
+        feasible[:, i * d + j] = _across(np.logical_or, cand)
+        apex[:, i * d + j] = cand.argmax(axis=2) + i + 1
+    return feasible[:, d - 1], apex.reshape(n_stars, d, d)
 
 
 def _unfold(apex, d):
@@ -415,9 +486,13 @@ def _unfold(apex, d):
 
     That order is the post-order of the tree of diagonals: (i, j) lists the
     triangles of (i, k), then of (k, j), then (i, k, j), k = ``apex[i, j]``.
-    Walked for all stars at once with a stack each: every tree has d - 2
-    inner diagonals (visited twice) and d - 1 sides (once), 3 d - 5 steps.
-    A few stars are walked one by one (numpy's fixed costs).
+    So the triangles of (i, j) (j - i - 1 of them, (i, k, j) the last) come
+    right after those whose largest corner is i or less (the others are in
+    the subtree of (i, j), an ancestor, or right of j): (i, k, j) is at
+    place j - i - 2 + #{tree triangles (a, b, c): c <= i}.  The tree's
+    diagonals are found from (0, d - 1) down, longest first, all stars at
+    once; then every triangle goes to its place.  A few stars are walked one
+    by one (:func:`_walk`, numpy's fixed costs).
     """
     n_stars = len(apex)
     if n_stars < _FEW:
@@ -425,28 +500,24 @@ def _unfold(apex, d):
         for s, table in enumerate(apex.tolist()):
             out[s] = _walk(table, 0, d - 1)
         return out
-    rows = np.arange(n_stars)
-    lo = np.zeros((n_stars, 2 * d), dtype=np.intp)
-    hi = np.zeros((n_stars, 2 * d), dtype=np.intp)
-    seen = np.zeros((n_stars, 2 * d), dtype=bool)  # expanded already: list it when popped
-    hi[:, 0] = d - 1
-    top = np.zeros(n_stars, dtype=np.intp)
+    tree = np.zeros((n_stars, d, d), dtype=bool)
+    tree[:, 0, d - 1] = True
+    for length in range(d - 1, 2, -1):
+        i = np.arange(d - length)
+        j = i + length
+        s, c = np.nonzero(tree[:, i, j])
+        ii, jj = i[c], j[c]
+        kk = apex[s, ii, jj]
+        tree[s, ii, kk] = True
+        tree[s, kk, jj] = True
+    # the diagonals with a triangle (j - i >= 2): the sides (j = i + 1) have none
+    idx = np.arange(d)
+    tree &= (idx[None, :] - idx[:, None] >= 2)[None, :, :]
+    before = np.cumsum(tree.sum(axis=1), axis=1)  # [s, x]: tree triangles with c <= x
+    s, ii, jj = np.nonzero(tree)
+    kk = apex[s, ii, jj]
     out = np.empty((n_stars, d - 2, 3), dtype=np.intp)
-    count = np.zeros(n_stars, dtype=np.intp)
-    for _ in range(3 * d - 5):
-        i, j, emit = lo[rows, top], hi[rows, top], seen[rows, top]
-        k = apex[rows, i, j]
-        r = np.flatnonzero(emit)
-        out[r, count[r]] = np.stack([i[r], k[r], j[r]], axis=1)
-        count[r] += 1
-        top -= 1
-        # a diagonal met first: push it back, then (k, j), then (i, k) on top
-        r = np.flatnonzero(~emit & (j > i + 1))
-        t = top[r]
-        lo[r, t + 1], hi[r, t + 1], seen[r, t + 1] = i[r], j[r], True
-        lo[r, t + 2], hi[r, t + 2], seen[r, t + 2] = k[r], j[r], False
-        lo[r, t + 3], hi[r, t + 3], seen[r, t + 3] = i[r], k[r], False
-        top[r] += 3
+    out[s, jj - ii - 2 + before[s, ii]] = np.stack([ii, kk, jj], axis=1)
     return out
 
 
@@ -464,13 +535,32 @@ def _two_tips(corners):
 
 
 def _two_tips_block(corners):
+    """:func:`_two_tips` of a block, from each edge computed once.
+
+    At corner e the vector to the next corner is the edge e (x[e + 1] - x[e])
+    and the one to the previous is minus the edge e - 1, exactly (IEEE
+    subtraction is antisymmetric), so :func:`_tips`'s minus dot product,
+    absolute cross and squared lengths are those of the edges e - 1 and e,
+    bit for bit.
+    """
     x, y = corners[:, :, 0], corners[:, :, 1]
-    ux, uy = np.roll(x, 1, axis=1) - x, np.roll(y, 1, axis=1) - y  # to the previous corner
-    vx, vy = np.roll(x, -1, axis=1) - x, np.roll(y, -1, axis=1) - y  # to the next
-    size = np.maximum(np.abs(x).max(axis=1), np.abs(y).max(axis=1))[:, None]
-    blunt = (-(ux * vx + uy * vy) > 2e-3 * np.abs(ux * vy - uy * vx)) & (
-        size * size < 1e20 * np.minimum(ux * ux + uy * uy, vx * vx + vy * vy)
-    )
+    ex = np.diff(x, axis=1, append=x[:, :1])  # the edges e -> e + 1
+    ey = np.diff(y, axis=1, append=y[:, :1])
+    px = np.concatenate([ex[:, -1:], ex[:, :-1]], axis=1)  # the edges e - 1 -> e
+    py = np.concatenate([ey[:, -1:], ey[:, :-1]], axis=1)
+    size = _largest(x, y)[:, None]
+    dot = px * ex
+    dot += py * ey
+    cross = px * ey
+    cross -= py * ex
+    np.abs(cross, out=cross)
+    cross *= 2e-3
+    blunt = dot > cross
+    length = ex * ex
+    length += ey * ey
+    shortest = np.minimum(length, np.concatenate([length[:, -1:], length[:, :-1]], axis=1))
+    shortest *= 1e20
+    blunt &= size * size < shortest
     return _two_apart(~blunt)
 
 
@@ -480,7 +570,7 @@ def _two_apart(marked):
     :func:`_apart` with numpy: three marks, or two at least two sides apart.
     """
     d = marked.shape[1]
-    count = marked.sum(axis=1)
+    count = _count(marked)
     gap = d - 1 - marked[:, ::-1].argmax(axis=1) - marked.argmax(axis=1)  # last one - first one
     return (count > 2) | ((count == 2) & (gap != 1) & (gap != d - 1))
 
@@ -503,7 +593,7 @@ def _clear_of_star(corners):
     if d > 3:
         left = turn >= 0
         ii, kk, jj, q = i[:, None], k[:, None], j[:, None], gon.others
-        ok &= ~(left[:, ii, kk, q] & left[:, kk, jj, q] & left[:, jj, ii, q]).any(axis=2)
+        ok &= ~_across(np.logical_or, left[:, ii, kk, q] & left[:, kk, jj, q] & left[:, jj, ii, q])
     # a side pq crosses the edge ef when e and f lie strictly on either side of pq
     # (rare in a star: never when it is convex) and p and q on either side of ef
     split = np.empty(turn.shape, dtype=bool)
@@ -526,8 +616,10 @@ def _shapely(x, y, tri):
     positive, and not :func:`_obtuse` (:func:`_shapely_of`).
     """
     i, k, j = tri[:, 0], tri[:, 1], tri[:, 2]
-    size = np.maximum(np.abs(x).max(axis=1), np.abs(y).max(axis=1))[:, None]
-    return _shapely_of(x[:, i], y[:, i], x[:, k], y[:, k], x[:, j], y[:, j], size)
+    size = _largest(x, y)[:, None]
+    x, y = np.ascontiguousarray(x), np.ascontiguousarray(y)
+    columns = [t.take(c, axis=1) for c in (i, k, j) for t in (x, y)]
+    return _shapely_of(*columns, size)
 
 
 def _shapely_of(ax, ay, bx, by, cx, cy, size):
@@ -545,18 +637,36 @@ def _shapely_of(ax, ay, bx, by, cx, cy, size):
     any selection of triangles gets the same answers.
     """
     abx, aby, bcx, bcy, cax, cay = bx - ax, by - ay, cx - bx, cy - by, ax - cx, ay - cy
-    ok = abx * (cy - ay) - aby * (cx - ax) > 0
+    # the orientation abx (cy - ay) - aby (cx - ax) is, exactly (cy - ay = -cay: IEEE
+    # subtraction is antisymmetric), aby cax - abx cay, which is also the cross at a
+    orient = aby * cax
+    orient -= abx * cay
+    ok = orient > 0
     # minus the dot products at a, b and c, and the crosses there up to sign
-    minus = [cax * abx + cay * aby, abx * bcx + aby * bcy, bcx * cax + bcy * cay]
-    cross = [np.abs(cax * aby - cay * abx), np.abs(abx * bcy - aby * bcx)]
-    cross.append(np.abs(bcx * cay - bcy * cax))
-    rest = ok & ~((minus[0] < 0) & (minus[1] < 0) & (minus[2] < 0))
-    shortest = np.minimum(
-        np.minimum(abx * abx + aby * aby, bcx * bcx + bcy * bcy), cax * cax + cay * cay
-    )
-    blunt = (
-        (minus[0] > 2e-3 * cross[0]) | (minus[1] > 2e-3 * cross[1]) | (minus[2] > 2e-3 * cross[2])
-    ) & (size * size < 1e20 * shortest)
+    minus = [cax * abx, abx * bcx, bcx * cax]
+    minus[0] += cay * aby
+    minus[1] += aby * bcy
+    minus[2] += bcy * cay
+    cross = [np.abs(orient, out=orient), abx * bcy, bcx * cay]
+    cross[1] -= aby * bcx
+    cross[2] -= bcy * cax
+    np.abs(cross[1], out=cross[1])
+    np.abs(cross[2], out=cross[2])
+    rest = minus[0] < 0
+    rest &= minus[1] < 0
+    rest &= minus[2] < 0
+    np.logical_not(rest, out=rest)
+    rest &= ok
+    ab, bc, ca = abx * abx, bcx * bcx, cax * cax
+    ab += aby * aby
+    bc += bcy * bcy
+    ca += cay * cay
+    shortest = np.minimum(ab, bc, out=ab)
+    np.minimum(shortest, ca, out=shortest)
+    blunt = np.zeros(rest.shape, dtype=bool)
+    for m, c in zip(minus, cross, strict=True):
+        blunt |= m > 2e-3 * c
+    blunt &= size * size < 1e20 * shortest
     ok &= ~(rest & blunt)
     at = np.nonzero(rest & ~blunt)
     if not len(at[0]):
@@ -1426,9 +1536,12 @@ def _link_cycles(tri_array, tk, pos):
     ``order`` (S, d), their tails: the link counter-clockwise around the
     centre.  Rows that are not ``good`` hold garbage.
     """
-    # the link edge x -> y of triangle (centre, x, y)
+    # the link edge x -> y of triangle (centre, x, y) (read flat, with np.take)
+    flat = np.ascontiguousarray(tri_array).reshape(-1)
     return _by_blocks(
-        lambda t, p: _chain_cycles(tri_array[t, (p + 1) % 3], tri_array[t, (p + 2) % 3]), tk, pos
+        lambda t, p: _chain_cycles(flat.take(3 * t + (p + 1) % 3), flat.take(3 * t + (p + 2) % 3)),
+        tk,
+        pos,
     )
 
 
@@ -1436,20 +1549,23 @@ def _chain_cycles(x, y):
     """:func:`_link_cycles` of the link edges ``x -> y`` (S, d) of stars, in any order."""
     d = x.shape[1]
     srt = np.sort(x, axis=1)
-    good = (srt[:, 1:] != srt[:, :-1]).all(axis=1)  # as many link edges as triangles
+    good = _across(np.logical_and, srt[:, 1:] != srt[:, :-1])  # as many link edges as triangles
     # next_slot[s, a]: the slot whose x is y[s, a]; every x must be some y (no head)
     meets = y[:, :, None] == x[:, None, :]
-    good &= meets.any(axis=1).all(axis=1)
+    good &= _across(np.logical_and, meets.any(axis=1))
     next_slot = meets.argmax(axis=2)
     # walk the link from slot 0: one cycle through all d corners (back at the
     # start after d steps, none twice), whichever corner it starts at
-    rows = np.arange(len(x))
+    flat, base = next_slot.reshape(-1), np.arange(len(x)) * d
     slot = np.zeros((len(x), d), dtype=np.intp)
     for step in range(1, d):
-        slot[:, step] = next_slot[rows, slot[:, step - 1]]
+        slot[:, step] = flat.take(base + slot[:, step - 1])
     order = np.take_along_axis(x, slot, axis=1)
-    srt = np.sort(order, axis=1)
-    good &= (y[rows, slot[:, -1]] == order[:, 0]) & (srt[:, 1:] != srt[:, :-1]).all(axis=1)
+    # Where the xs are distinct and each is some y, next_slot is a permutation, and
+    # the walk goes through d distinct slots (so corners) and back to slot 0 (y of
+    # the last is x of the first) exactly when it meets slot 0 again at step d and
+    # not before: the same as comparing y and x and sorting the corners
+    good &= (flat.take(base + slot[:, -1]) == 0) & _across(np.logical_and, slot[:, 1:] != 0)
     return good, slot, order
 
 
@@ -1585,51 +1701,64 @@ def _pair_polygons(tri_array, by_point, first, candidate, dirty, verdicts=None):
 
 def _pairs_at(a, t, cands, at, link, deg, dirty):
     """The groups of :func:`_pair_polygons` of the edges from candidates a, t-th in their links."""
-    # the pairs: edges uv, u < v, of two candidates, at least one dirty
-    u = cands[a]
-    v = link[a, t]
-    b = at[v]
-    use = (v > u) & (deg[b] > 0) & (dirty[u] | dirty[v])
-    a, b, u, t, v = (x[use] for x in (a, b, u, t, v))
-    du, dv = deg[a], deg[b]
+    # the pairs: edges uv, u < v, of two candidates, at least one dirty (the rows
+    # kept by indices and np.take, the links read flat: several times faster than
+    # masks and pairs of index arrays)
+    link = np.ascontiguousarray(link)
+    width = link.shape[1]
+    flat = link.ravel()
+    u = cands.take(a)
+    v = flat.take(a * width + t)
+    b = at.take(v)
+    use = np.flatnonzero((v > u) & (deg.take(b) > 0) & (dirty.take(u) | dirty.take(v)))
+    a, b, u, t, v = (x.take(use) for x in (a, b, u, t, v))
+    du, dv = deg.take(a), deg.take(b)
     size = du + dv - 4
-    use = (size >= 3) & (size <= MAX_PAIR)
-    a, b, u, t, v, du, dv, size = (x[use] for x in (a, b, u, t, v, du, dv, size))
-    i = (link[b] == u[:, None]).argmax(axis=1)  # u's place in v's link
+    use = np.flatnonzero((size >= 3) & (size <= MAX_PAIR))
+    a, b, u, t, v, du, dv, size = (x.take(use) for x in (a, b, u, t, v, du, dv, size))
+    i = (link.take(b, axis=0) == u[:, None]).argmax(axis=1)  # u's place in v's link
     # the two links meet at p and q, the apexes of the triangles on uv (so in
     # any mesh of counter-clockwise triangles whose edges have two sides)
-    q, p = link[a, (t + 1) % du], link[a, (t - 1) % du]
-    use = (link[b, (i + 1) % dv] == p) & (link[b, (i - 1) % dv] == q)
-    a, b, u, t, v, i, du, dv, size = (x[use] for x in (a, b, u, t, v, i, du, dv, size))
+    q, p = flat.take(a * width + (t + 1) % du), flat.take(a * width + (t - 1) % du)
+    use = (flat.take(b * width + (i + 1) % dv) == p) & (flat.take(b * width + (i - 1) % dv) == q)
+    use = np.flatnonzero(use)
+    a, b, u, t, v, i, du, dv, size = (x.take(use) for x in (a, b, u, t, v, i, du, dv, size))
     groups = []
     for d in range(3, MAX_PAIR + 1):
         sel = np.flatnonzero(size == d)
         if not len(sel):
             continue
         s = np.arange(d)[None, :]
-        la, lb, ta, ib = a[sel, None], b[sel, None], t[sel, None], i[sel, None]
-        da, db = du[sel, None], dv[sel, None]
+        la, lb, ta, ib = (
+            x.take(sel)[:, None] * w for x, w in ((a, width), (b, width), (t, 1), (i, 1))
+        )
+        da, db = du.take(sel)[:, None], dv.take(sel)[:, None]
         corners = np.where(
-            s < da - 1, link[la, (ta + 1 + s) % da], link[lb, (ib + 2 + s - (da - 1)) % db]
+            s < da - 1,
+            flat.take(la + (ta + 1 + s) % da),
+            flat.take(lb + (ib + 2 + s - (da - 1)) % db),
         )
         # a corner twice: u and v have a third common neighbour, the union is no disk
         srt = np.sort(corners, axis=1)
-        simple = (srt[:, 1:] != srt[:, :-1]).all(axis=1)
-        groups.append((u[sel][simple], v[sel][simple], corners[simple]))
+        simple = np.flatnonzero(_across(np.logical_and, srt[:, 1:] != srt[:, :-1]))
+        groups.append(
+            (u.take(sel).take(simple), v.take(sel).take(simple), corners.take(simple, axis=0))
+        )
     return groups
 
 
-def _solve_polygons(xy, corners):
+def _solve_polygons(xy, corners, as_array=False):
     """Which polygons (P, d) of point indices have a nonobtuse triangulation, and its triangles.
 
     Returns the indices of those that do and, for each, the point indices of
     its triangles three by three: :func:`_solve_stars` for many polygons,
     :func:`_triangulate_polygon` one by one for fewer than :data:`_FEW` (the
-    same answers).
+    same answers).  With ``as_array``, the corners of the triangles come as one
+    array (F, 3 (d - 2)) instead of tuples.
     """
     d = corners.shape[1]
     if d > 3:
-        live = np.flatnonzero(_by_blocks(lambda c: _two_tips_block(xy[c]), corners))
+        live = np.flatnonzero(_by_blocks(lambda c: _two_tips_block(_coords(xy, c)), corners))
     else:
         live = np.arange(len(corners))
     if len(live) < _FEW:
@@ -1639,11 +1768,16 @@ def _solve_polygons(xy, corners):
             if tris is not None:
                 found.append(p)
                 new.append(tuple(row[c] for t in tris for c in t))
+        if as_array:
+            return np.array(found, dtype=np.intp), np.array(new, dtype=np.intp).reshape(
+                -1, 3 * (d - 2)
+            )
         return np.array(found, dtype=np.intp), new
-    found, triangles = _solve_stars(xy[corners[live]])
+    # (their two tips are known: the test of the ears would keep nearly all)
+    found, triangles = _solve_stars(_coords(xy, corners.take(live, axis=0)), ears=False)
     rows = corners[live[found]]
     new = np.take_along_axis(rows, triangles.reshape(len(found), 3 * (d - 2)), axis=1)
-    return live[found], [tuple(r) for r in new.tolist()]
+    return live[found], new if as_array else [tuple(r) for r in new.tolist()]
 
 
 def _boundary_pass(mesh, only=None):
