@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from array import array
 from itertools import chain
+from operator import attrgetter
 
 import numpy as np
 
@@ -27,7 +28,7 @@ from ..frames.events import (
 )
 from ..geometry.constructions import point_on_segment
 from .common import Obj, orient
-from .corner import triangulate_corner
+from .corner import triangulate_corner, triangulate_corner_many
 from .four_sided import (
     BATCH_MIN,
     _circle_centre,
@@ -35,7 +36,7 @@ from .four_sided import (
     triangulate_four_groups,
     triangulate_four_sided,
 )
-from .three_sided import triangulate_three_sided
+from .three_sided import triangulate_three_sided, triangulate_three_sided_many
 
 
 def side_objects(sides, disks, edge_normal):
@@ -188,7 +189,8 @@ def _region_triangulator(packing):
     A disk borders about six regions: its :class:`Obj` is built at its first
     and reused (they are immutable), as are the straight sides'.
     """
-    disks = packing.disks.tolist()
+    # rows read as they are needed: the batches leave few regions to this
+    disks = packing.disks
     edge_start, edge_end, edge_normal = packing.edge_start, packing.edge_end, packing.edge_normal
     made: dict[tuple[bool, int], Obj] = {}
 
@@ -202,7 +204,7 @@ def _region_triangulator(packing):
             if s.disk is None:
                 o = Obj(edge=s.edge, normal=tuple(edge_normal[s.edge].tolist()))
             else:
-                x, y, r = disks[s.disk]
+                x, y, r = disks[s.disk].tolist()
                 o = Obj(centre=(x, y), radius=r)
             made[key] = o
         return o
@@ -215,6 +217,64 @@ def _region_triangulator(packing):
     return triangulate
 
 
+def _small_regions_many(packing):
+    """Stage 2's results for the corner and three-sided regions, in numpy batches.
+
+    Returns a dict region index -> ``(triangles, construction, ())``, the
+    triangles a read-only float64 array (T, 3, 2) holding the very doubles, in
+    the very order, of the scalar result of :func:`_region_triangulator`
+    (:func:`.corner.triangulate_corner_many`,
+    :func:`.three_sided.triangulate_three_sided_many`).  The regions are
+    grouped by (corner or not, which sides are straight); a group smaller than
+    :data:`.four_sided.BATCH_MIN` (a batch costs some tens of numpy calls), the
+    regions stage 1 triangulated already, the four-sided ones and those a
+    batch leaves undecided are not in the dict: the scalar code takes them.
+    """
+    done = packing.constructions
+    regions = packing.regions
+    groups: dict[tuple, list] = {}
+    for q, region in enumerate(regions):
+        sides = region.sides
+        corner = region.holds_vertex
+        if q in done or not (corner or len(sides) == 3):
+            continue
+        key = (corner, tuple([s.disk is None for s in sides]))
+        group = groups.get(key)
+        if group is None:
+            group = groups[key] = []
+        group.append(q)
+    out = {}
+    centres = np.asarray(packing.disks, dtype=np.float64).reshape(-1, 3)[:, :2]
+    for (corner, lines), qs in groups.items():
+        if len(qs) < BATCH_MIN:
+            continue
+        # the group's sides, region after region, read in one pass each
+        every = list(chain.from_iterable([regions[q].sides for q in qs]))
+        n = len(lines)
+        index = np.fromiter(
+            (s.edge if s.disk is None else s.disk for s in every), np.int64, len(every)
+        ).reshape(-1, n)
+        ts = np.fromiter(
+            chain.from_iterable(map(attrgetter("start"), every)), np.float64, 2 * len(every)
+        ).reshape(-1, n, 2)
+        line = np.array(lines)
+        # a line's centre row and a disk's edge row are placeholders (row 0): not read
+        o = centres[np.where(line, 0, index)] if len(centres) else np.zeros((*index.shape, 2))
+        if corner:
+            tris = triangulate_corner_many(lines, o, ts)
+            for j, q in enumerate(qs):
+                out[q] = (tris[j], "corner", ())
+            continue
+        edges = np.where(line, index, 0)
+        res = triangulate_three_sided_many(
+            lines, o, ts, packing.edge_start[edges], packing.edge_end[edges]
+        )
+        for q, r in zip(qs, res, strict=True):
+            if r is not None:
+                out[q] = (r[0], r[1], ())
+    return out
+
+
 def assemble(packing, *, recorder=None):
     """Triangulate every region; returns (points, triangles, kinds, extra disks).
 
@@ -225,6 +285,9 @@ def assemble(packing, *, recorder=None):
     constructions is a sort of all triangle corners, O(m log m).  With a
     recorder the events are those of a region-by-region merge, in that order
     (also when a region fails: the regions before it, then its classification).
+    The regions stage 1 did not triangulate, corner and three-sided ones, go
+    through numpy batches first (:func:`_small_regions_many`, the scalar
+    results bit for bit); the rest through the scalar constructions.
     """
     if recorder is not None:
         recorder.emit(StageStarted("triangulation"))
@@ -241,11 +304,14 @@ def assemble(packing, *, recorder=None):
     cases = []
     failure = None
     triangulate = _region_triangulator(packing)
+    batched = _small_regions_many(packing)
     try:
         for q, region in enumerate(packing.regions):
             if rec:
                 cases.append(classify(packing, region))
             done = packing.constructions.get(q)
+            if done is None:
+                done = batched.get(q)
             res = done if done is not None else triangulate(region)
             if res[0] is None:
                 raise ConstructionError(
