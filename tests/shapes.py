@@ -345,3 +345,9 @@ def assembled(region):
     protected = np.zeros(len(pts), bool)
     protected[: reg.n_vertices + len(reg.points)] = True
     return reg, pts, np.asarray(tris, dtype=np.int64), np.asarray(kinds, dtype=object), protected
+
+
+def bit_pattern(tris):
+    """The bit patterns of triangles' coordinates, in order (-0.0 is not 0.0): equal
+    patterns are the very same doubles."""
+    return np.array(tris, dtype=np.float64).reshape(-1).view(np.uint64).tobytes()

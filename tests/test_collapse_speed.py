@@ -191,15 +191,22 @@ def random_polygons(seed, n, d):
     return ring
 
 
-@pytest.fixture(scope="module")
-def mesh_polygons():
-    """The removals' polygons of a round on an assembled mesh, by size: (xy, corners)."""
-    _, pts, tris, _, protected = assembled(shapes.grid_holes())
+def first_round_links(region):
+    """The links of collapse's first round on ``region``'s assembled mesh: (points, deg, link)."""
+    _, pts, tris, _, protected = assembled(region)
     n = len(pts)
     by_point, first = simp._corner_index(tris, n)
     flagged = simp._in_degenerate(tris, n)
     boundary = simp._on_boundary(tris, n)
     deg, link = col._links(tris, by_point, first, ~protected & ~flagged & ~boundary)
+    return pts, deg, link
+
+
+@pytest.fixture(scope="module")
+def mesh_polygons():
+    """The removals' polygons of a round on an assembled mesh, by size: (xy, corners)."""
+    pts, deg, link = first_round_links(shapes.grid_holes())
+    n = len(pts)
     out = {}
     for _, _, corners in col._pair_polygons(deg, link, np.ones(n, bool)):
         out.setdefault(corners.shape[1], []).append(corners)
@@ -305,12 +312,8 @@ def test_chain_cycles_as_plain(d):
 
 
 def test_pairs_as_plain():
-    _, pts, tris, _, protected = assembled(shapes.spiral())
+    pts, deg, link = first_round_links(shapes.spiral())
     n = len(pts)
-    by_point, first = simp._corner_index(tris, n)
-    flagged = simp._in_degenerate(tris, n)
-    boundary = simp._on_boundary(tris, n)
-    deg, link = col._links(tris, by_point, first, ~protected & ~flagged & ~boundary)
     cands = np.flatnonzero(deg > 0)
     at = np.full(n, -1, dtype=np.intp)
     at[cands] = np.arange(len(cands))

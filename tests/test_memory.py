@@ -61,9 +61,7 @@ def tuple_form(tris):
     return list(zip(corners, corners, corners, strict=True))
 
 
-def pattern(tris):
-    """The bit patterns of the triangles' coordinates, in order (-0.0 is not 0.0)."""
-    return np.array(tris, dtype=np.float64).reshape(-1).view(np.uint64).tobytes()
+pattern = shapes.bit_pattern
 
 
 @pytest.fixture(scope="module", params=sorted(SHAPES))

@@ -58,9 +58,7 @@ SHAPES = {
 }
 
 
-def pattern(tris):
-    """The bit patterns of the triangles' coordinates, in order (-0.0 is not 0.0)."""
-    return np.array(tris, dtype=np.float64).reshape(-1).view(np.uint64).tobytes()
+pattern = shapes.bit_pattern
 
 
 @pytest.fixture(scope="module", params=sorted(SHAPES))

@@ -238,11 +238,7 @@ def _small_regions_many(packing):
         corner = region.holds_vertex
         if q in done or not (corner or len(sides) == 3):
             continue
-        key = (corner, tuple([s.disk is None for s in sides]))
-        group = groups.get(key)
-        if group is None:
-            group = groups[key] = []
-        group.append(q)
+        groups.setdefault((corner, tuple([s.disk is None for s in sides])), []).append(q)
     out = {}
     centres = np.asarray(packing.disks, dtype=np.float64).reshape(-1, 3)[:, :2]
     for (corner, lines), qs in groups.items():
