@@ -44,6 +44,7 @@ STAGE_COLUMNS = [
     Column("verify_s", "verify s", ".3f"),
     Column("triangles_per_vertex", "tri/vertex", ".2f"),
     Column("rss_mib", "peak RSS MiB", ".1f"),
+    Column("helper_rss_mib", "helper RSS MiB", ".1f"),
     Column("traced_mib", "traced MiB", ".1f"),
     Column("valid", "valid"),
     Column("max_angle_excess", "max excess rad", ".1e"),

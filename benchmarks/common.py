@@ -368,9 +368,10 @@ def obtuse_triangles(points: np.ndarray, triangles: np.ndarray) -> int:
 # --------------------------------------------------------------------------
 
 
-def maxrss_mib() -> float:
-    """Peak resident set of this process so far, in MiB (``ru_maxrss``)."""
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+def maxrss_mib(who: int = resource.RUSAGE_SELF) -> float:
+    """Peak resident set of this process so far, in MiB (``ru_maxrss``); with
+    ``who=RUSAGE_CHILDREN``, that of its largest finished child."""
+    peak = resource.getrusage(who).ru_maxrss
     return peak / 2**20 if sys.platform == "darwin" else peak / 2**10  # bytes vs KiB
 
 
@@ -552,7 +553,10 @@ def triangulate_case(region: Region, trace: bool = False) -> dict[str, Any]:
     'subdivision', 'triangulation', which includes merging the regions'
     triangles into one mesh, and any later one), their names in ``stages``.
     ``rss_mib`` is the growth of the peak resident set during triangulate and
-    verify; ``traced_mib`` (only with ``trace``) the tracemalloc peak of a
+    verify; ``helper_rss_mib`` the peak resident set of the process that
+    collapses half of a big mesh (:mod:`nonobtuse.triangulation.halves`; it
+    counts the pages it shares with this one, 0 when none ran);
+    ``traced_mib`` (only with ``trace``) the tracemalloc peak of a
     second, traced run.
     """
     import nonobtuse
@@ -565,7 +569,7 @@ def triangulate_case(region: Region, trace: bool = False) -> dict[str, Any]:
         rec.stop()
         return mesh
 
-    rss0 = maxrss_mib()
+    rss0, helper0 = maxrss_mib(), maxrss_mib(resource.RUSAGE_CHILDREN)
     m = measure(run)
     mesh = m.value
     stages = rec.stage_times()
@@ -573,6 +577,7 @@ def triangulate_case(region: Region, trace: bool = False) -> dict[str, Any]:
     cert = v.value
     n = region_size(region)
     excess = int(np.sum(mesh.angles().max(axis=1) > np.pi / 2 + EXCESS_TOL))
+    helper = maxrss_mib(resource.RUSAGE_CHILDREN)
     row = {
         "seconds": m.seconds,
         **{f"{stage}_s": stages.get(stage, 0.0) for stage in STAGES},
@@ -580,6 +585,7 @@ def triangulate_case(region: Region, trace: bool = False) -> dict[str, Any]:
         "stages": list(stages),
         "verify_s": v.seconds,
         "rss_mib": maxrss_mib() - rss0,
+        "helper_rss_mib": helper if helper > helper0 else 0.0,
         "points": mesh.n_points,
         "triangles": mesh.n_triangles,
         "triangles_per_vertex": mesh.n_triangles / n,

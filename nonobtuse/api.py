@@ -110,10 +110,11 @@ def _triangulate(reg, recorder, simplify, collapse):
         if collapse:
             # collapse's rounds include every removal simplify makes: run on
             # the assembled mesh it ends smaller and sooner than after simplify
-            # (CG:SHOP median 6.75 against 7.30 triangles per vertex, 18 % less CPU)
-            from .triangulation.collapse import collapse as collapse_pairs
+            # (CG:SHOP median 6.75 against 7.30 triangles per vertex, 18 % less
+            # CPU); a big mesh in two halves, one per core
+            from .triangulation.halves import collapse_in_halves
 
-            pts, tris, kinds = collapse_pairs(pts, tris, kinds, protected)
+            pts, tris, kinds = collapse_in_halves(pts, tris, kinds, protected)
         else:
             pts, tris, kinds = remove_steiner_points(pts, tris, kinds, protected)
         if recorder is not None:

@@ -128,18 +128,33 @@ def collapse(points, triangles, kinds, protected):
     tris = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
     labels = np.asarray(kinds, dtype=object)
     fixed = np.asarray(protected, bool)
-    dirty = np.ones(len(pts), bool)
+    pts, tris, labels, _, _ = collapse_rounds(pts, tris, labels, fixed)
+    return pts, tris, labels
+
+
+def collapse_rounds(pts, tris, labels, fixed, dirty=None):
+    """:func:`collapse`'s rounds, starting from the moves with a ``dirty`` point (all if None).
+
+    Returns (points, triangles, kinds, protected mask, origin): ``origin``
+    is each kept point's index in ``pts``, -1 for a new point.
+    """
+    dirty = np.ones(len(pts), bool) if dirty is None else np.asarray(dirty, bool)
+    origin = np.arange(len(pts))
     # the points on P's boundary: only removals change them (a new point lies inside)
     edge = simp._on_boundary(tris, len(pts))
     for _ in range(ROUNDS):
+        if not dirty.any():
+            break
         pts, tris, labels, keep, dirty, moved = _collapse_round(
             pts, tris, labels, fixed, dirty, edge
         )
-        fixed = np.concatenate([fixed, np.zeros(len(keep) - len(fixed), bool)])[keep]
-        edge = np.concatenate([edge, np.zeros(len(keep) - len(edge), bool)])[keep]
+        grow = np.zeros(len(keep) - len(fixed), bool)
+        fixed = np.concatenate([fixed, grow])[keep]
+        edge = np.concatenate([edge, grow])[keep]
+        origin = np.concatenate([origin, np.full(len(grow), -1)])[keep]
         if not moved:
             break
-    return pts, tris, labels
+    return pts, tris, labels, fixed, origin
 
 
 def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
