@@ -7,14 +7,13 @@ too.  Every mesh goes through the exact verifier (test_collapse.check_mesh).
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import pytest
 import shapes
 from hypothesis import HealthCheck, given, settings
 from test_collapse import assembled_of, check_mesh
 
+from nonobtuse import forked
 from nonobtuse.triangulation import collapse as col
 from nonobtuse.triangulation import halves
 
@@ -23,7 +22,7 @@ from nonobtuse.triangulation import halves
 def split_all(monkeypatch):
     """Every mesh of this test is split, and the first half runs in a child."""
     monkeypatch.setattr(halves, "SPLIT_MIN", 0)
-    monkeypatch.setattr(halves, "_two_cores", lambda: True)
+    monkeypatch.setattr(forked, "_two_cores", lambda: True)
 
 
 def bits(out):
@@ -74,49 +73,23 @@ def test_the_halves_are_cut_where_the_centroids_median_is(split_all):
 
 def test_a_child_process_and_one_process_give_the_same_bits(split_all, monkeypatch):
     given_mesh, protected = assembled_of(shapes.five_holes())
-    forked = halves.collapse_in_halves(*given_mesh, protected)
-    monkeypatch.setattr(halves, "PROCESSES", False)
-    here = halves.collapse_in_halves(*given_mesh, protected)
-    assert bits(forked) == bits(here)
-    monkeypatch.setattr(halves, "PROCESSES", True)
-    monkeypatch.setattr(halves, "_two_cores", lambda: False)
-    assert bits(halves.collapse_in_halves(*given_mesh, protected)) == bits(here)
-
-
-def test_a_child_that_dies_is_redone_here(split_all, monkeypatch):
-    given_mesh, protected = assembled_of(shapes.star(3, 24))
-    expected = bits(halves.collapse_in_halves(*given_mesh, protected))
-    started = []
-
-    def dying(job, out):
-        os._exit(3)
-
-    real_start = halves._start
+    children, real_start = [], forked._start
 
     def start(job):
-        child = real_start(job)
-        started.append(child)
-        return child
+        children.append(real_start(job))
+        return children[-1]
 
-    monkeypatch.setattr(halves, "_child", dying)
-    monkeypatch.setattr(halves, "_start", start)
-    assert bits(halves.collapse_in_halves(*given_mesh, protected)) == expected
-    assert started and started[0].exitcode == 3
-
-
-def test_a_child_that_raises_is_redone_here(split_all, monkeypatch):
-    given_mesh, protected = assembled_of(shapes.comb())
-    expected = bits(halves.collapse_in_halves(*given_mesh, protected))
-    real_solve = halves._solve
-
-    def solve(job):
-        if os.getpid() != parent:
-            raise MemoryError("the child's")
-        return real_solve(job)
-
-    parent = os.getpid()
-    monkeypatch.setattr(halves, "_solve", solve)
-    assert bits(halves.collapse_in_halves(*given_mesh, protected)) == expected
+    monkeypatch.setattr(forked, "_start", start)
+    two = halves.collapse_in_halves(*given_mesh, protected)
+    assert len(children) == 1 and children[0].exitcode == 0
+    monkeypatch.setattr(forked, "ENABLED", False)
+    one = halves.collapse_in_halves(*given_mesh, protected)
+    assert len(children) == 1
+    assert bits(two) == bits(one)
+    monkeypatch.setattr(forked, "ENABLED", True)
+    monkeypatch.setattr(forked, "_two_cores", lambda: False)
+    assert bits(halves.collapse_in_halves(*given_mesh, protected)) == bits(one)
+    assert len(children) == 1
 
 
 def test_small_meshes_are_collapsed_whole():
@@ -136,7 +109,7 @@ def test_the_seam_rounds_start_from_the_seam(split_all, monkeypatch):
         calls.append((len(pts), None if dirty is None else dirty.copy(), fixed.copy()))
         return real(pts, tris, labels, fixed, dirty)
 
-    monkeypatch.setattr(halves, "PROCESSES", False)
+    monkeypatch.setattr(forked, "ENABLED", False)
     monkeypatch.setattr(col, "collapse_rounds", rounds)
     after = halves.collapse_in_halves(*given_mesh, protected)
     assert len(calls) == 3 and calls[0][1] is None and calls[1][1] is None
@@ -152,36 +125,11 @@ def test_the_seam_rounds_start_from_the_seam(split_all, monkeypatch):
 @given(shapes.regions(max_outer=12, max_holes=2))
 def test_halves_on_random_regions(region):
     given_mesh, protected = assembled_of(region)
-    saved = halves.SPLIT_MIN, halves.PROCESSES
-    halves.SPLIT_MIN, halves.PROCESSES = 0, False
+    saved = halves.SPLIT_MIN, forked.ENABLED
+    halves.SPLIT_MIN, forked.ENABLED = 0, False
     try:
         after = halves.collapse_in_halves(*given_mesh, protected)
     finally:
-        halves.SPLIT_MIN, halves.PROCESSES = saved
+        halves.SPLIT_MIN, forked.ENABLED = saved
     check_mesh(region, given_mesh, after, protected)
     assert len(after[1]) <= len(given_mesh[1])
-
-
-def test_an_interrupted_parent_leaves_no_child(split_all, monkeypatch):
-    given_mesh, protected = assembled_of(shapes.comb())
-    real_solve, started = halves._solve, []
-    real_start = halves._start
-
-    def start(job):
-        child = real_start(job)
-        started.append(child)
-        return child
-
-    def solve(job):
-        if os.getpid() == parent:
-            raise KeyboardInterrupt
-        return real_solve(job)
-
-    parent = os.getpid()
-    monkeypatch.setattr(halves, "_start", start)
-    monkeypatch.setattr(halves, "_solve", solve)
-    with pytest.raises(KeyboardInterrupt):
-        halves.collapse_in_halves(*given_mesh, protected)
-    # the child was killed and reaped: its pid is no longer ours to wait for
-    with pytest.raises(ChildProcessError):
-        os.waitpid(started[0].pid, 0)

@@ -14,29 +14,25 @@ too (:func:`~.collapse.collapse_rounds` with those as the dirty points).
 The halves' meshes are conforming (every move keeps its polygon's boundary,
 and the seam's points, the only ones on the halves' cut edges, stay), so the
 joined one is too.  The output is the same whether the halves run in two
-processes or one after the other (no fork on the platform, one core, a
-failed child), and so the same on every machine: the cut depends only on the
-mesh.  It differs from one collapse of the whole mesh, which takes other
-moves near the seam first (on ``simple_polygon(10000, 0)``: +0.1 % triangles).
+processes or one after the other (:func:`nonobtuse.forked.beside`: no fork
+on the platform, one core, a failed child), and so the same on every
+machine: the cut depends only on the mesh.  It differs from one collapse
+of the whole mesh, which takes other moves near the seam first, by little:
+on ``benchmarks/common.simple_polygon(n, 0)`` 56 157 triangles against
+56 164 at n = 10^4, 574 942 against 575 016 at 10^5 (wall time 0.70 and
+0.58 of one collapse's).
 """
 
 from __future__ import annotations
 
-import os
-import pickle
-import threading
-from dataclasses import dataclass
-from typing import Any
-
 import numpy as np
 
+from .. import forked
 from . import collapse as col
 
 #: meshes with fewer triangles than this are collapsed whole (a fork and the
 #: joining cost about as much as half of the collapse of 40 000 triangles)
 SPLIT_MIN = 200_000
-#: run the first half in a forked process when two cores are usable
-PROCESSES = True
 
 
 def collapse_in_halves(points, triangles, kinds, protected):
@@ -100,94 +96,9 @@ def _solve(problem):
 
 
 def _run_both(jobs):
-    """Both halves solved: the first in a forked child when that can help, else here."""
-    child = _start(jobs[0]) if PROCESSES and _two_cores() and _can_fork() else None
-    try:
-        second = _solve(jobs[1])
-    except BaseException:
-        if child is not None:  # it would wait for a reader for ever
-            _stop(child)
-        raise
-    first = _finish(child) if child is not None else None
-    if first is None:
-        # no child, or it failed (killed, out of memory): the same work here
-        first = _solve(jobs[0])
+    """Both halves solved, the first in a forked child when that can help."""
+    first, second, _ = forked.beside(lambda: _solve(jobs[0]), lambda: _solve(jobs[1]))
     return [first, second]
-
-
-def _two_cores():
-    try:
-        return len(os.sched_getaffinity(0)) >= 2
-    except AttributeError:  # not on Linux
-        return (os.cpu_count() or 1) >= 2
-
-
-def _can_fork():
-    # a fork copies only the calling thread: with other Python threads alive (a
-    # Jupyter kernel's) a lock one of them holds would stay locked in the child
-    return hasattr(os, "fork") and threading.active_count() == 1
-
-
-@dataclass
-class _Child:
-    pid: int
-    result: Any  # the read end of the pipe
-    exitcode: int | None = None
-
-
-def _start(job):
-    """Fork a child that solves ``job`` and pickles the answer into a pipe.
-
-    ``os.fork`` rather than :mod:`multiprocessing`, whose daemonic processes (a
-    benchmark's, a pool's) may not have children.
-    """
-    read, write = os.pipe()
-    try:
-        pid = os.fork()
-    except OSError:
-        os.close(read)
-        os.close(write)
-        return None
-    if pid == 0:  # the child: answer, and leave without the parent's clean-up
-        code = 1
-        try:
-            os.close(read)
-            with os.fdopen(write, "wb") as out:
-                _child(job, out)
-            code = 0
-        finally:
-            os._exit(code)
-    os.close(write)
-    return _Child(pid, os.fdopen(read, "rb"))
-
-
-def _child(job, out):
-    try:
-        answer = ("ok", _solve(job))
-    except BaseException as exc:  # reported to the parent, which redoes the work
-        answer = ("failed", repr(exc))
-    pickle.dump(answer, out, protocol=pickle.HIGHEST_PROTOCOL)
-
-
-def _finish(child):
-    """The child's answer, or None when it failed or died."""
-    try:
-        status, result = pickle.load(child.result)
-    except (EOFError, OSError, pickle.UnpicklingError):
-        status, result = "failed", None
-    finally:
-        child.result.close()
-        _, code = os.waitpid(child.pid, 0)
-        child.exitcode = os.waitstatus_to_exitcode(code)
-    return result if status == "ok" else None
-
-
-def _stop(child):
-    import signal
-
-    os.kill(child.pid, signal.SIGKILL)
-    child.result.close()
-    os.waitpid(child.pid, 0)
 
 
 def _join(pts, fixed, seam, done):
