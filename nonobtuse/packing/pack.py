@@ -10,7 +10,7 @@ from __future__ import annotations
 import gc
 import heapq
 import math
-from collections import deque
+import os
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -902,99 +902,214 @@ def _subdivide(b: _Builder, big, big_id):
             gc.enable()
 
 
+#: a level's regions with this many sides in all or more are split in two halves
+#: (:func:`_in_halves`), the second one subdivided in a forked process when two
+#: cores are usable; 10^4-vertex polygons reach it after their first level
+HALVES_MIN_SIDES = 20_000
+
+
+class _Guard:
+    """The subdivision's bound on splits (against a loop that would not end)."""
+
+    def __init__(self, limit):
+        self.count, self.limit = 0, limit
+
+    def tick(self):
+        self.count += 1
+        if self.count > self.limit:
+            raise ConstructionError("subdivision does not terminate")
+
+
 def _subdivide_levels(b: _Builder, big, big_id):
-    """:func:`_subdivide`'s levels, one after the other."""
+    """:func:`_subdivide`'s levels, one after the other; a big level's regions in halves."""
     final: list[tuple[tuple[Side, ...], int, Any]] = []
     b.extra_splits = 0
-    guard = 0
-    limit = 100 * (len(b.verts) + len(b.region.points) + 10)
+    guard = _Guard(100 * (len(b.verts) + len(b.region.points) + 10))
     # the queue holds (sides, where their arrays are in `table`, region id);
     # one level of the recursion is the queue's contents at a time
-    queue: deque[tuple[Any, Any, int]] = deque([(big, None, big_id)])
+    queue: list[tuple[Any, Any, int]] = [(big, None, big_id)]
     table: SideArrays | None = None
     while queue:
-        level = list(queue)
-        queue.clear()
-        done: dict[int, Any] = {}
-        jobs, prefer = [], []
-        level_sizes = [len(sides) for sides, _, _ in level]
-        if table is None:
-            admissible = [_admissible(sides) for sides, _, _ in level]
-            checked = [i for i, m in enumerate(level_sizes) if admissible[i] and m == 4]
-            quads = None
-        else:
-            # the level's sides are rows of `table`: the checks read them there
-            level_rows = gather_rows([spec for _, spec, _ in level])
-            adm, four, quads = _level_checks(table, level_rows, level_sizes)
-            admissible = adm.tolist()
-            checked = np.nonzero(four)[0].tolist()
-        # stage 2 on the level's four-sided regions together (no disk is added
-        # before the level's checks are done)
-        regions = [level[i][0] for i in checked]
-        results = dict(zip(checked, _stage2(b, regions, quads), strict=True))
-        for i, (sides, _, _) in enumerate(level):
-            p = None
-            if admissible[i]:
-                tris = results.get(i)
-                if tris is None or tris[0] is not None:
-                    done[i] = tris
-                    continue
-                p = _awkward_side(sides)
-                b.extra_splits += 1
-            jobs.append(i)
-            prefer.append(p)
-        if not jobs:
-            final.extend((tuple(sides), rid, done[i]) for i, (sides, _, rid) in enumerate(level))
-            continue
-        if table is None:
-            arr = b.arrays(big)
-        else:
-            pick = np.zeros(len(level), bool)
-            pick[jobs] = True
-            arr = table.take(level_rows[np.repeat(pick, level_sizes)])
-        sizes = [level_sizes[i] for i in jobs]
-        offsets = np.concatenate(([0], np.cumsum(sizes, dtype=np.int64)))
-        found = find_split_disks(arr, offsets, [m <= 4 for m in sizes], prefer, many=True)
-        new_sides: list[Side] = []
-        job = {i: q for q, i in enumerate(jobs)}
-        for i, (sides, _, rid) in enumerate(level):
-            if i in done:
-                final.append((tuple(sides), rid, done[i]))
-                continue
-            guard += 1
-            if guard > limit:
-                raise ConstructionError("subdivision does not terminate")
-            q = job[i]
-            first, m = int(offsets[q]), sizes[q]
-            res = found[q]
-            if res is None:
-                if m <= 4:
-                    raise ConstructionError(no_disk_message(m))
-                # No disk on three non-consecutive sides was found (a polygon whose
-                # arcs sweep more than pi can hide it from the samples): a disk on
-                # three consecutive sides still cuts off two three-sided regions and
-                # leaves a smaller polygon; the loop guard bounds the retries.
-                alone = arr.take(np.arange(first, first + m))
-                res = [find_split_disk(alone, allow_consecutive=True)]
-            if len(res) > 1:
-                at = len(arr) + len(new_sides)
-                new_sides += _split_many(b, sides, arr, first, rid, res, queue, at)
-                continue
-            disk, touch = res[0]
-            k = len(b.disks)
-            pieces, _ = split_polygon(sides, arr, k, disk, touch, first)
-            # the event's labels only when someone listens
-            touches = tuple(_describe(sides[j]) for j in touch) if b.rec is not None else ()
-            counts = piece_sizes(sorted(int(j) for j in touch), m) if b.rec is not None else ()
-            b.add_disk(disk[0], disk[1], disk[2], "split", touches, tuple(counts))
-            b.close_region(rid)
-            rows = piece_rows(pieces, first, m, touch, len(arr) + len(new_sides))
-            for piece, r in zip(pieces, rows, strict=True):
-                new_sides += (piece[0], piece[-2], piece[-1])
-                queue.append((piece, r, b.open_region(piece)))
-        if new_sides:
-            table = SideArrays.concat((arr, b.arrays(new_sides)))
+        if len(queue) > 1 and sum(len(sides) for sides, _, _ in queue) >= HALVES_MIN_SIDES:
+            return final + _in_halves(b, queue, table, guard)
+        queue, table = _level(b, queue, table, final, guard)
     return final
+
+
+def _to_the_end(b: _Builder, queue, table, guard):
+    """The final regions of ``queue``'s regions, level after level."""
+    final: list[tuple[tuple[Side, ...], int, Any]] = []
+    while queue:
+        queue, table = _level(b, queue, table, final, guard)
+    return final
+
+
+def _in_halves(b: _Builder, queue, table, guard):
+    """The final regions of ``queue``'s, subdivided in two halves, the first then the second.
+
+    The halves are the queue's regions before and after the middle of its
+    sides; each is subdivided to the end on its own (a region's disks are
+    those it gets alone), so the second can run in a forked child beside
+    the first (:func:`nonobtuse.forked.beside`, not with a recorder: the
+    events are this process's), its disks and regions numbered from where
+    the first half's end.  The same packing either way.
+    """
+    from .. import forked
+
+    sizes = np.cumsum([len(sides) for sides, _, _ in queue])
+    cut = min(max(int(np.searchsorted(sizes, sizes[-1] / 2)) + 1, 1), len(queue) - 1)
+    first, second = queue[:cut], queue[cut:]
+    disks0, regions0 = len(b.disks), b.next_id
+    # each half may split as often as the whole still could
+    theirs = _Guard(guard.limit)
+    theirs.count = guard.count
+
+    parent = os.getpid()
+
+    def there():
+        extra0 = b.extra_splits
+        out = _to_the_end(b, second, table, theirs)
+        if os.getpid() != parent:  # the answer crosses a pipe: sides as arrays
+            out = _packed(out)
+        return (
+            out,
+            b.disks[disks0:],
+            b.kinds[disks0:],
+            b.next_id - regions0,
+            b.extra_splits - extra0,
+        )
+
+    def here():
+        return _to_the_end(b, first, table, guard)
+
+    if b.rec is not None:
+        mine = here()
+        return mine + there()[0]
+    got, mine, redone = forked.beside(there, here)
+    if redone:  # numbered after the first half's already
+        return mine + got[0]
+    out, disks, kinds, regions, extra = got
+    return mine + _renumbered(b, out, disks, kinds, regions, extra, disks0, regions0)
+
+
+def _renumbered(b: _Builder, out, disks, kinds, regions, extra, disks0, regions0):
+    """A child's final regions (disks from ``disks0``, regions from ``regions0``) and
+    its disks, numbered after this process's."""
+    shift_d, shift_r = len(b.disks) - disks0, b.next_id - regions0
+    for (x, y, r), kind in zip(disks, kinds, strict=True):
+        b.add_disk(x, y, r, kind)
+    b.next_id += regions
+    b.extra_splits += extra
+    counts, rids, dones, disk, edge, start, end, sweep = out
+    disk = np.where(disk >= disks0, disk + shift_d, disk).tolist()
+    rids = np.where(rids >= regions0, rids + shift_r, rids).tolist()
+    sides = [
+        Side(None if d < 0 else d, e, (p, q), (u, v), w)
+        for d, e, p, q, u, v, w in zip(
+            disk, edge.tolist(), *start.T.tolist(), *end.T.tolist(), sweep.tolist(), strict=True
+        )
+    ]
+    at = np.concatenate(([0], np.cumsum(counts))).tolist()
+    return [(tuple(sides[at[i] : at[i + 1]]), rids[i], dones[i]) for i in range(len(counts))]
+
+
+def _packed(out):
+    """:func:`_in_halves`'s final regions as arrays (a Side pickles slowly: 8 us)."""
+    sides = [s for region, _, _ in out for s in region]
+    return (
+        np.array([len(region) for region, _, _ in out], dtype=np.int64),
+        np.array([rid for _, rid, _ in out], dtype=np.int64),
+        [done for _, _, done in out],
+        np.array([-1 if s.disk is None else s.disk for s in sides], dtype=np.int64),
+        np.array([s.edge for s in sides], dtype=np.int64),
+        np.array([s.start for s in sides], dtype=np.float64).reshape(-1, 2),
+        np.array([s.end for s in sides], dtype=np.float64).reshape(-1, 2),
+        np.array([s.sweep for s in sides], dtype=np.float64),
+    )
+
+
+def _level(b: _Builder, level, table, final, guard):
+    """One level of :func:`_subdivide`: the final regions of ``level`` go to ``final``;
+    returns the next level's queue and table."""
+    queue: list[tuple[Any, Any, int]] = []
+    done: dict[int, Any] = {}
+    jobs, prefer = [], []
+    level_sizes = [len(sides) for sides, _, _ in level]
+    if table is None:
+        admissible = [_admissible(sides) for sides, _, _ in level]
+        checked = [i for i, m in enumerate(level_sizes) if admissible[i] and m == 4]
+        quads = None
+    else:
+        # the level's sides are rows of `table`: the checks read them there
+        level_rows = gather_rows([spec for _, spec, _ in level])
+        adm, four, quads = _level_checks(table, level_rows, level_sizes)
+        admissible = adm.tolist()
+        checked = np.nonzero(four)[0].tolist()
+    # stage 2 on the level's four-sided regions together (no disk is added
+    # before the level's checks are done)
+    regions = [level[i][0] for i in checked]
+    results = dict(zip(checked, _stage2(b, regions, quads), strict=True))
+    for i, (sides, _, _) in enumerate(level):
+        p = None
+        if admissible[i]:
+            tris = results.get(i)
+            if tris is None or tris[0] is not None:
+                done[i] = tris
+                continue
+            p = _awkward_side(sides)
+            b.extra_splits += 1
+        jobs.append(i)
+        prefer.append(p)
+    if not jobs:
+        final.extend((tuple(sides), rid, done[i]) for i, (sides, _, rid) in enumerate(level))
+        return queue, table
+    if table is None:  # the first level: one polygon
+        arr = b.arrays(level[0][0])
+    else:
+        pick = np.zeros(len(level), bool)
+        pick[jobs] = True
+        arr = table.take(level_rows[np.repeat(pick, level_sizes)])
+    sizes = [level_sizes[i] for i in jobs]
+    offsets = np.concatenate(([0], np.cumsum(sizes, dtype=np.int64)))
+    found = find_split_disks(arr, offsets, [m <= 4 for m in sizes], prefer, many=True)
+    new_sides: list[Side] = []
+    job = {i: q for q, i in enumerate(jobs)}
+    for i, (sides, _, rid) in enumerate(level):
+        if i in done:
+            final.append((tuple(sides), rid, done[i]))
+            continue
+        guard.tick()
+        q = job[i]
+        first, m = int(offsets[q]), sizes[q]
+        res = found[q]
+        if res is None:
+            if m <= 4:
+                raise ConstructionError(no_disk_message(m))
+            # No disk on three non-consecutive sides was found (a polygon whose
+            # arcs sweep more than pi can hide it from the samples): a disk on
+            # three consecutive sides still cuts off two three-sided regions and
+            # leaves a smaller polygon; the loop guard bounds the retries.
+            alone = arr.take(np.arange(first, first + m))
+            res = [find_split_disk(alone, allow_consecutive=True)]
+        if len(res) > 1:
+            at = len(arr) + len(new_sides)
+            new_sides += _split_many(b, sides, arr, first, rid, res, queue, at)
+            continue
+        disk, touch = res[0]
+        k = len(b.disks)
+        pieces, _ = split_polygon(sides, arr, k, disk, touch, first)
+        # the event's labels only when someone listens
+        touches = tuple(_describe(sides[j]) for j in touch) if b.rec is not None else ()
+        counts = piece_sizes(sorted(int(j) for j in touch), m) if b.rec is not None else ()
+        b.add_disk(disk[0], disk[1], disk[2], "split", touches, tuple(counts))
+        b.close_region(rid)
+        rows = piece_rows(pieces, first, m, touch, len(arr) + len(new_sides))
+        for piece, r in zip(pieces, rows, strict=True):
+            new_sides += (piece[0], piece[-2], piece[-1])
+            queue.append((piece, r, b.open_region(piece)))
+    if new_sides:
+        table = SideArrays.concat((arr, b.arrays(new_sides)))
+    return queue, table
 
 
 def _split_many(b: _Builder, sides, arr, first, rid, found, queue, new):
