@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 import shapely
-from scipy.spatial import Delaunay, cKDTree
+from scipy.spatial import ConvexHull, Delaunay, QhullError, cKDTree
 
 from ..errors import ConstructionError
 from ..geometry.constructions import apollonius_many
@@ -75,6 +75,13 @@ THREADS = True
 THREAD_MIN_COST = 4000
 #: ... counting this many samples' worth of fixed cost per qhull call
 THREAD_CALL_COST = 40
+#: a polygon with this many samples or more is triangulated in two halves at once
+#: (:func:`_delaunay_halves`; a 10^5-vertex polygon's first round has 1.3 million)
+HALVES_MIN_SAMPLES = 200_000
+#: qhull's options: scaled, coplanar points kept, a point at infinity against cocircular ones
+QHULL = "Qbb Qc Qz Q12"
+#: rounds of :func:`_from_halves`'s triangulation of the samples near the cut, at most
+SEAM_ROUNDS = 8
 
 
 def _rings(offsets):
@@ -170,9 +177,103 @@ def _delaunay_run(local, cuts, lo, hi):
     """Triangles (as rows of ``local``) of the polygons ``lo:hi`` of :func:`_triangulate`."""
     out = []
     for q in range(lo, hi):
-        tri = Delaunay(local[cuts[q] : cuts[q + 1]], qhull_options="Qbb Qc Qz Q12").simplices
+        pts = local[cuts[q] : cuts[q + 1]]
+        if len(pts) >= HALVES_MIN_SAMPLES:
+            tri = _delaunay_halves(pts)
+        else:
+            tri = Delaunay(pts, qhull_options=QHULL).simplices
         out.append(tri + cuts[q])
     return out
+
+
+def _delaunay_halves(pts):
+    """The Delaunay triangles of many samples, from two halves triangulated at once.
+
+    The samples are cut at the median along the longer side of their box.
+    A triangle of one half's triangulation whose circumcircle stays on its
+    side of the cut has no sample of the other half inside either: it is
+    one of the whole's.  The others are replaced by the triangles, crossing
+    the cut, of the triangulation of their corners.  On random points that
+    gives exactly qhull's triangles of the whole; on a polygon's samples
+    (many of them nearly cocircular, on arcs) it differs only where four
+    samples are cocircular to within about 1e-6 of the radius, in which of
+    two diagonals is taken, and either pair of triples approximates the same
+    vertex of the Voronoi diagram.  qhull releases the GIL: with two cores the
+    halves run in two threads (1.3 million samples: 7.3 s against 12.1 s).
+    """
+    span = pts.max(axis=0) - pts.min(axis=0)
+    axis = int(span[1] > span[0])
+    x = pts[:, axis]
+    cut = np.partition(x, len(x) // 2)[len(x) // 2]
+    halves = [np.flatnonzero(x < cut), np.flatnonzero(x >= cut)]
+    try:
+        return _from_halves(pts, axis, cut, halves)
+    except QhullError:  # a half, or the corners near the cut, too degenerate for qhull
+        return Delaunay(pts, qhull_options=QHULL).simplices
+
+
+def _from_halves(pts, axis, cut, halves):
+    """:func:`_delaunay_halves`'s triangles, the samples cut at ``cut`` into ``halves``."""
+
+    def half(h):
+        d = Delaunay(pts[halves[h]], qhull_options=QHULL)
+        return halves[h][d.simplices], halves[h][np.unique(d.convex_hull)]
+
+    if THREADS and _cores() >= 2:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            later = pool.submit(half, 1)
+            got = [half(0), later.result()]
+    else:
+        got = [half(0), half(1)]
+    tris = [t for t, _ in got]
+    hull = np.concatenate([v for _, v in got])
+    kept, corners = [], []
+    for h, t in enumerate(tris):
+        centre, r = _circumcircles(pts[t])
+        reach = centre[:, axis] + r >= cut if h == 0 else centre[:, axis] - r <= cut
+        crossing = reach | ~np.isfinite(r)
+        kept.append(t[~crossing])
+        corners.append(t[crossing].reshape(-1))
+    near = np.zeros(len(pts), bool)
+    near[np.concatenate(corners)] = True
+    tree = None
+    for _ in range(SEAM_ROUNDS):
+        at = np.flatnonzero(near)
+        if len(at) < 3:
+            seam = np.zeros((0, 3), dtype=np.int64)
+            break
+        seam = at[Delaunay(pts[at], qhull_options=QHULL).simplices]
+        centre, r = _circumcircles(pts[seam])
+        lo, hi = centre[:, axis] - r, centre[:, axis] + r
+        seam = seam[((lo <= cut) & (hi >= cut)) | ~np.isfinite(r)]
+        # a sample of neither half's crossing triangles may lie in a circle of the
+        # seam's: it joins the seam's corners, and they are triangulated again
+        if tree is None:
+            tree = cKDTree(pts)
+        centre, r = _circumcircles(pts[seam])
+        fine = np.isfinite(r)
+        gap, nearest = tree.query(centre[fine], k=1)
+        inside = nearest[(gap < r[fine] * (1 - 1e-9)) & ~near[nearest]]
+        if not len(inside):
+            break
+        near[inside] = True
+    out = np.concatenate(kept + [seam])
+    # the triangles (none twice: a kept one's circle stays on its side, a seam
+    # one's crosses) must tile the samples' hull, else qhull on the whole
+    if not _tiles_hull(pts, out, hull):
+        return Delaunay(pts, qhull_options=QHULL).simplices
+    return out
+
+
+def _tiles_hull(pts, tris, corners):
+    """Whether ``tris`` have the area of the convex hull of ``pts[corners]``."""
+    p = pts[tris]
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    area = np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]).sum() / 2
+    hull = ConvexHull(pts[corners]).volume  # in the plane, the area
+    return bool(abs(area - hull) <= 1e-9 * hull)
 
 
 def _split_point(npts, cores=None):
