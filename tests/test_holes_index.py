@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 import pytest
+import shapes
 from scipy.spatial import cKDTree
 
 from nonobtuse.errors import ConstructionError
@@ -159,3 +160,21 @@ def test_nearest_blocker_equals_the_ball_query(seed):
         near = [u for u in tree.query_ball_point(x, reach) if pending[u] and u != q]
         want = min(sorted(near), key=lambda u: math.dist(pts[u], x)) if near else None
         assert _nearest_blocker(tree, pts, pending, x, q, reach) == want
+
+
+def test_a_region_without_holes_builds_no_side_index(monkeypatch):
+    import importlib
+
+    packmod = importlib.import_module("nonobtuse.packing.pack")
+    region = shapes.star(4, 60)
+    expected = packmod.pack(region)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a side index for a region with nothing to join")
+
+    monkeypatch.setattr(packmod, "SidePool", refuse)
+    got = packmod.pack(region)
+    assert got.regions == expected.regions
+    assert got.disks.tobytes() == expected.disks.tobytes()
+    with pytest.raises(AssertionError, match="nothing to join"):
+        packmod.pack(shapes.one_hole())

@@ -540,6 +540,9 @@ def _connect(b: _Builder, outer, holes, points, point_radii, to_boundary):
     touches the joined part.  Returns (the joined polygon, the ids of the
     point holes' rings, the number joined by tangency).
     """
+    if not holes and not len(points):
+        # nothing to join: no side index (0.25 s per 10^4 sides) is needed
+        return list(outer), [], 0
     starts = []
     for h in holes:
         arr = b.arrays(h)
