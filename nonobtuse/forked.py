@@ -5,20 +5,30 @@ levels of a big subdivision (:func:`.packing.pack._subdivide`) hold the GIL,
 so threads do not help them; their halves are independent, so a child forked
 for one of them does.  Whether a child runs changes nothing but the time:
 the callers cut their work the same either way, and :func:`beside` redoes the
-child's half here, after this one, when there is no child or it failed.
+child's half here, after this one, when there is no child (not Linux, one
+core, other Python threads, :data:`ENABLED` False) or it failed: died, raised,
+or did not answer in time (:data:`PATIENCE_S`, :data:`PATIENCE`: a hang is
+never waited out).
 """
 
 from __future__ import annotations
 
 import os
 import pickle
+import select
 import signal
+import sys
 import threading
+import time
 from dataclasses import dataclass
 from typing import Any
 
 #: False: never fork (every half runs here, one after the other)
 ENABLED = True
+#: a child is given this many seconds, plus PATIENCE times what this process's
+#: half took, to start answering; then it is killed and its half done here
+PATIENCE_S = 60.0
+PATIENCE = 4.0
 
 
 def usable():
@@ -28,7 +38,13 @@ def usable():
     Jupyter kernel's, say) a lock one of them holds would stay locked in the
     child, so then the halves run here.
     """
-    return ENABLED and _two_cores() and hasattr(os, "fork") and threading.active_count() == 1
+    return ENABLED and _two_cores() and _fork_safe() and threading.active_count() == 1
+
+
+def _fork_safe():
+    # Linux only: on macOS a forked child may hang in the system's BLAS or
+    # Objective-C runtime, and Windows has no fork
+    return sys.platform.startswith("linux") and hasattr(os, "fork")
 
 
 def _two_cores():
@@ -47,6 +63,7 @@ def beside(there, here):
     An exception in ``here`` kills the child.
     """
     child = _start(there) if usable() else None
+    started = time.perf_counter()
     try:
         mine = here()
     except BaseException:
@@ -54,7 +71,9 @@ def beside(there, here):
             _stop(child)
         raise
     if child is not None:
-        ok, theirs = _finish(child)
+        # a child that takes far longer than this half did is stuck: killed, redone
+        patience = PATIENCE_S + PATIENCE * (time.perf_counter() - started)
+        ok, theirs = _finish(child, patience)
         if ok:
             return theirs, mine, False
     return there(), mine, True
@@ -103,9 +122,14 @@ def _answer(job, out):
     pickle.dump(answer, out, protocol=pickle.HIGHEST_PROTOCOL)
 
 
-def _finish(child):
-    """(True, the child's answer), or (False, None) when it failed or died."""
+def _finish(child, patience=None):
+    """(True, the child's answer), or (False, None) when it failed, died, or sent
+    nothing for ``patience`` seconds (then it is killed)."""
     try:
+        ready, _, _ = select.select([child.pipe], [], [], patience)
+        if not ready:
+            os.kill(child.pid, signal.SIGKILL)
+            raise EOFError("no answer in time")
         ok, value = pickle.load(child.pipe)
     except (EOFError, OSError, pickle.UnpicklingError):
         ok, value = False, None

@@ -97,3 +97,29 @@ def test_an_interrupted_parent_kills_and_reaps_its_child(two_cores):
     # reaped: its pid is no longer a child of ours
     with pytest.raises(ChildProcessError):
         os.waitpid(two_cores[0].pid, 0)
+
+
+def test_a_stuck_child_is_killed_and_its_half_redone_here(two_cores, monkeypatch):
+    import time
+
+    monkeypatch.setattr(forked, "PATIENCE_S", 0.5)
+    monkeypatch.setattr(forked, "PATIENCE", 0.0)
+    parent = os.getpid()
+
+    def job():
+        if os.getpid() != parent:
+            time.sleep(60)  # stuck (a lock held at the fork, say)
+        return "redone"
+
+    started = time.perf_counter()
+    assert forked.beside(job, lambda: "here") == ("redone", "here", True)
+    assert time.perf_counter() - started < 30
+    assert two_cores[0].exitcode == -9  # killed
+
+
+def test_children_only_on_linux(monkeypatch):
+    monkeypatch.setattr(forked, "_two_cores", lambda: True)
+    monkeypatch.setattr(forked.sys, "platform", "darwin")
+    assert not forked.usable()
+    monkeypatch.setattr(forked.sys, "platform", "linux")
+    assert forked.usable() == hasattr(os, "fork")
