@@ -114,11 +114,43 @@ def test_the_seam_rounds_start_from_the_seam(split_all, monkeypatch):
     after = halves.collapse_in_halves(*given_mesh, protected)
     assert len(calls) == 3 and calls[0][1] is None and calls[1][1] is None
     n, dirty, fixed = calls[2]
-    # the seam's Steiner points are free again, the input's vertices still fixed
+    # the seam's Steiner points are free again, the input's vertices still fixed (on
+    # a mesh this small the band around the seam is the whole mesh: nothing else is)
     k = int(protected.sum())
     assert fixed[:k].all() and not fixed[k:].any()
     assert dirty.any() and not (dirty & fixed).any()
     check_mesh(shapes.five_holes(), given_mesh, after, protected)
+
+
+def test_the_seam_rounds_touch_only_the_band_around_the_seam(split_all, monkeypatch):
+    region = shapes.star(1, 1000)
+    given_mesh, protected = assembled_of(region)
+    monkeypatch.setattr(forked, "ENABLED", False)
+    joined = []
+    real_seam_rounds = halves._seam_rounds
+
+    def seam_rounds(pts, tris, labels, fixed, dirty):
+        joined.append((pts.copy(), tris.copy(), dirty.copy()))
+        return real_seam_rounds(pts, tris, labels, fixed, dirty)
+
+    monkeypatch.setattr(halves, "_seam_rounds", seam_rounds)
+    monkeypatch.setattr(halves, "SEAM_RINGS", 3)
+    after = halves.collapse_in_halves(*given_mesh, protected)
+    check_mesh(region, given_mesh, after, protected)
+    pts, tris, dirty = joined[0]
+    near = dirty.copy()
+    for _ in range(3):
+        band = near[tris].any(axis=1)
+        near[tris[band].ravel()] = True
+    assert 0 < band.sum() < len(tris) / 2
+    # the triangles outside the band are in the result as they were (same corners)
+
+    def corners(points, triangles):
+        return {tuple(sorted(map(tuple, points[t].tolist()))) for t in triangles}
+
+    assert corners(pts, tris[~band]) <= corners(after[0], after[1])
+    # and the seam's rounds did move points in the band
+    assert len(after[1]) < len(tris)
 
 
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])

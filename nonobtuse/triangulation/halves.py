@@ -9,7 +9,8 @@ triangle counts (by their centroids along the longer side of the bounding
 box), each half is collapsed on its own with the points of the seam (those
 that both halves use) protected, one of them in a forked process, and then
 the joined mesh's rounds start from the seam's points, which may now move
-too (:func:`~.collapse.collapse_rounds` with those as the dirty points).
+too (:func:`~.collapse.collapse_rounds` with those as the dirty points), on
+the band of triangles around the seam (:func:`_seam_rounds`).
 
 The halves' meshes are conforming (every move keeps its polygon's boundary,
 and the seam's points, the only ones on the halves' cut edges, stay), so the
@@ -33,6 +34,9 @@ from . import collapse as col
 #: meshes with fewer triangles than this are collapsed whole (a fork and the
 #: joining cost about as much as half of the collapse of 40 000 triangles)
 SPLIT_MIN = 200_000
+#: the seam's rounds run on the triangles this many rings around its points (simple
+#: 10^4: 13 rounds; a round's moves reach two rings from their points)
+SEAM_RINGS = 12
 
 
 def collapse_in_halves(points, triangles, kinds, protected):
@@ -52,10 +56,43 @@ def collapse_in_halves(points, triangles, kinds, protected):
     jobs = [_half_problem(pts, tris, labels, fixed, seam, halves == h) for h in (0, 1)]
     done = _run_both(jobs)
     merged_pts, merged_tris, merged_labels, merged_fixed, seam_at = _join(pts, fixed, seam, done)
-    out = col.collapse_rounds(
-        merged_pts, merged_tris, merged_labels, merged_fixed, seam_at & ~merged_fixed
-    )
-    return out[0], out[1], out[2]
+    free = seam_at & ~merged_fixed
+    return _seam_rounds(merged_pts, merged_tris, merged_labels, merged_fixed, free)
+
+
+def _seam_rounds(pts, tris, labels, fixed, dirty):
+    """The rounds from the seam's Steiner points (``dirty``), on the band of triangles
+    within :data:`SEAM_RINGS` rings of them.
+
+    Each round's bookkeeping is linear in the mesh it is given, and the seam's
+    rounds move few points (simple 10^4: 13 rounds, a few hundred points
+    each): on the whole joined mesh they took 0.4 s there and 2.9 s at 10^5.
+    The band's outer points stay (as the seam's did for the halves).
+    """
+    if not dirty.any():
+        return pts, tris, labels
+    near = dirty.copy()
+    band = np.zeros(len(tris), bool)
+    for _ in range(SEAM_RINGS):
+        band = near[tris].any(axis=1)
+        near[tris[band].ravel()] = True
+    rest = ~band
+    edge = _seam(tris, band.astype(np.int8), len(pts))
+    p, t, k, f, where = _half_problem(pts, tris, labels, fixed, edge, band)
+    solved = _solve((p, t, k, f, where), dirty[where])
+    outside = _unchanged(pts, tris, labels, rest)
+    merged = _join(pts, fixed, edge, [solved, outside])
+    return merged[0], merged[1], merged[2]
+
+
+def _unchanged(pts, tris, labels, mine):
+    """The triangles ``mine`` as :func:`_solve` returns a part (none of them moved)."""
+    sub = tris[mine]
+    used = np.zeros(len(pts), bool)
+    used[sub.ravel()] = True
+    index = np.cumsum(used) - 1
+    names, codes = np.unique(labels[mine].astype(str), return_inverse=True)
+    return pts[used], index[sub], codes.astype(np.int32), names, np.flatnonzero(used)
 
 
 def _halves(pts, tris):
@@ -86,10 +123,10 @@ def _half_problem(pts, tris, labels, fixed, seam, mine):
     return pts[used], index[sub], labels[mine], (fixed | seam)[used], np.flatnonzero(used)
 
 
-def _solve(problem):
+def _solve(problem, dirty=None):
     """A half collapsed: (points, triangles, kind codes, kind names, global index or -1)."""
     p, t, k, f, where = problem
-    out_p, out_t, out_k, _, origin = col.collapse_rounds(p, t, k, f)
+    out_p, out_t, out_k, _, origin = col.collapse_rounds(p, t, k, f, dirty)
     names, codes = np.unique(out_k.astype(str), return_inverse=True)
     glob = np.where(origin >= 0, where[np.maximum(origin, 0)], -1)
     return out_p, out_t, codes.astype(np.int32), names, glob
