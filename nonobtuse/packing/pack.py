@@ -1003,7 +1003,8 @@ def _renumbered(b: _Builder, out, disks, kinds, regions, extra, disks0, regions0
         b.add_disk(x, y, r, kind)
     b.next_id += regions
     b.extra_splits += extra
-    counts, rids, dones, disk, edge, start, end, sweep = out
+    counts, rids, packed_dones, disk, edge, start, end, sweep = out
+    dones = _unpacked_dones(*packed_dones)
     disk = np.where(disk >= disks0, disk + shift_d, disk).tolist()
     rids = np.where(rids >= regions0, rids + shift_r, rids).tolist()
     sides = [
@@ -1022,13 +1023,40 @@ def _packed(out):
     return (
         np.array([len(region) for region, _, _ in out], dtype=np.int64),
         np.array([rid for _, rid, _ in out], dtype=np.int64),
-        [done for _, _, done in out],
+        _packed_dones([done for _, _, done in out]),
         np.array([-1 if s.disk is None else s.disk for s in sides], dtype=np.int64),
         np.array([s.edge for s in sides], dtype=np.int64),
         np.array([s.start for s in sides], dtype=np.float64).reshape(-1, 2),
         np.array([s.end for s in sides], dtype=np.float64).reshape(-1, 2),
         np.array([s.sweep for s in sides], dtype=np.float64),
     )
+
+
+def _packed_dones(dones):
+    """Stage 2's results of :func:`_packed`'s regions, their triangle arrays as one
+    (a small array pickles in 12 us)."""
+    flat = [
+        i
+        for i, d in enumerate(dones)
+        if d is not None and isinstance(d[0], np.ndarray) and d[0].dtype == np.float64
+    ]
+    arrays = [dones[i][0] for i in flat]
+    rest = list(dones)
+    for i in flat:
+        rest[i] = (None, *dones[i][1:])
+    whole = np.concatenate(arrays) if arrays else np.zeros((0, 3, 2))
+    return flat, [len(a) for a in arrays], whole, rest
+
+
+def _unpacked_dones(flat, sizes, whole, rest):
+    """:func:`_packed_dones` undone: read-only views of one array, as stage 2 keeps them."""
+    whole.flags.writeable = False
+    out = list(rest)
+    at = 0
+    for i, k in zip(flat, sizes, strict=True):
+        out[i] = (whole[at : at + k], *rest[i][1:])
+        at += k
+    return out
 
 
 def _level(b: _Builder, level, table, final, guard):
