@@ -888,6 +888,10 @@ def _subdivide(b: _Builder, big, big_id):
     deep: its disks are placed (numbered in rank order), then the polygon is
     closed and its pieces, the faces of its boundary and the disks, created.
 
+    A level of :data:`HALVES_MIN_SIDES` sides or more is cut in two halves,
+    each subdivided to the end, the second in a forked child when two cores
+    are usable (:func:`_in_halves`).
+
     A four-sided region that none of the stage 2 constructions can take (a
     straight or reflex side in an uncentred configuration, rare) is split once
     more by the disk tangent to that side and its two neighbours; the two

@@ -19,9 +19,12 @@ processes or one after the other (:func:`nonobtuse.forked.beside`: no fork
 on the platform, one core, a failed child), and so the same on every
 machine: the cut depends only on the mesh.  It differs from one collapse
 of the whole mesh, which takes other moves near the seam first, by little:
-on ``benchmarks/common.simple_polygon(n, 0)`` 56 157 triangles against
-56 164 at n = 10^4, 574 942 against 575 016 at 10^5 (wall time 0.70 and
-0.58 of one collapse's).
+on the mesh of ``benchmarks/common.simple_polygon(10000, 0)``, 56 304
+triangles against 56 296, in 0.68 of the wall time (6.6 s); at 10^5
+(measured on the packing of before the subdivision's halves) 574 942
+against 575 016, in 0.55 of the wall time (52 s against 94 s).  On small
+meshes the seam is a larger part: 0.71 to 1.12 of the whole's count on
+the tests' shapes.
 """
 
 from __future__ import annotations
@@ -31,8 +34,9 @@ import numpy as np
 from .. import forked
 from . import collapse as col
 
-#: meshes with fewer triangles than this are collapsed whole (a fork and the
-#: joining cost about as much as half of the collapse of 40 000 triangles)
+#: meshes with fewer triangles than this are collapsed whole: stage 2's mesh of a
+#: 10^4-vertex polygon has about 320 000, and small ones gain little (a second of
+#: collapse) and lose more to the seam
 SPLIT_MIN = 200_000
 #: the seam's rounds run on the triangles this many rings around its points (simple
 #: 10^4: 13 rounds; a round's moves reach two rings from their points)
