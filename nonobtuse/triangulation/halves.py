@@ -57,8 +57,7 @@ def collapse_in_halves(points, triangles, kinds, protected):
         return col.collapse(pts, tris, labels, fixed)
     halves = _halves(pts, tris)
     seam = _seam(tris, halves, len(pts))
-    jobs = [_half_problem(pts, tris, labels, fixed, seam, halves == h) for h in (0, 1)]
-    done = _run_both(jobs)
+    done = _run_both(lambda h: _half_problem(pts, tris, labels, fixed, seam, halves == h))
     merged_pts, merged_tris, merged_labels, merged_fixed, seam_at = _join(pts, fixed, seam, done)
     free = seam_at & ~merged_fixed
     return _seam_rounds(merged_pts, merged_tris, merged_labels, merged_fixed, free)
@@ -136,9 +135,13 @@ def _solve(problem, dirty=None):
     return out_p, out_t, codes.astype(np.int32), names, glob
 
 
-def _run_both(jobs):
-    """Both halves solved, the first in a forked child when that can help."""
-    first, second, _ = forked.beside(lambda: _solve(jobs[0]), lambda: _solve(jobs[1]))
+def _run_both(problem):
+    """Both halves solved, the first in a forked child when that can help.
+
+    ``problem(h)`` makes half h's problem where it is solved: this process
+    does not hold the child's (a tenth of a GB at 10^5 vertices).
+    """
+    first, second, _ = forked.beside(lambda: _solve(problem(0)), lambda: _solve(problem(1)))
     return [first, second]
 
 
