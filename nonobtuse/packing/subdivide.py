@@ -193,13 +193,16 @@ def _delaunay_halves(pts):
     A triangle of one half's triangulation whose circumcircle stays on its
     side of the cut has no sample of the other half inside either: it is
     one of the whole's.  The others are replaced by the triangles, crossing
-    the cut, of the triangulation of their corners.  On random points that
-    gives exactly qhull's triangles of the whole; on a polygon's samples
-    (many of them nearly cocircular, on arcs) it differs only where four
-    samples are cocircular to within about 1e-6 of the radius, in which of
-    two diagonals is taken, and either pair of triples approximates the same
-    vertex of the Voronoi diagram.  qhull releases the GIL: with two cores the
-    halves run in two threads (1.3 million samples: 7.3 s against 12.1 s).
+    the cut, of the triangulation of their corners, which grow by any sample
+    found inside one of those circles (:data:`SEAM_ROUNDS` times at most);
+    if the result does not tile the samples' hull, qhull triangulates the
+    whole.  On random points that gives exactly qhull's triangles of the
+    whole; on a polygon's samples (many of them nearly cocircular, on arcs)
+    it differs only where four samples are cocircular to within about 1e-6
+    of the radius, in which of two diagonals is taken, and either pair of
+    triples approximates the same vertex of the Voronoi diagram.  qhull
+    releases the GIL: with two cores the halves run in two threads (1.3
+    million samples: 8.3 s against 12.1 s).
     """
     span = pts.max(axis=0) - pts.min(axis=0)
     axis = int(span[1] > span[0])
