@@ -90,12 +90,15 @@ def _seam_rounds(pts, tris, labels, fixed, dirty):
 
 def _unchanged(pts, tris, labels, mine):
     """The triangles ``mine`` as :func:`_solve` returns a part (none of them moved)."""
-    sub = tris[mine]
-    used = np.zeros(len(pts), bool)
-    used[sub.ravel()] = True
-    index = np.cumsum(used) - 1
-    names, codes = np.unique(labels[mine].astype(str), return_inverse=True)
-    return pts[used], index[sub], codes.astype(np.int32), names, np.flatnonzero(used)
+    none = np.zeros(len(pts), bool)
+    p, t, k, _, where = _half_problem(pts, tris, labels, none, none, mine)
+    return (p, t, *_codes(k), where)
+
+
+def _codes(labels):
+    """Kind labels as (codes, names): a few names, not a Python string per triangle, to pickle."""
+    names, codes = np.unique(labels.astype(str), return_inverse=True)
+    return codes.astype(np.int32), names
 
 
 def _halves(pts, tris):
@@ -130,9 +133,8 @@ def _solve(problem, dirty=None):
     """A half collapsed: (points, triangles, kind codes, kind names, global index or -1)."""
     p, t, k, f, where = problem
     out_p, out_t, out_k, _, origin = col.collapse_rounds(p, t, k, f, dirty)
-    names, codes = np.unique(out_k.astype(str), return_inverse=True)
     glob = np.where(origin >= 0, where[np.maximum(origin, 0)], -1)
-    return out_p, out_t, codes.astype(np.int32), names, glob
+    return (out_p, out_t, *_codes(out_k), glob)
 
 
 def _run_both(problem):
