@@ -269,8 +269,10 @@ def cmd_mesh(args) -> int:
         certs = certify(regs, tri.points, tri.triangles)
         print("\n".join(_stats_lines(tri, regs, rec.stage_times(), certs, wall)))
     if not args.quiet:
-        print(f"wrote {', '.join(str(w) for w in written)} "
-              f"({tri.n_triangles} triangles, {tri.n_points} points)")
+        print(
+            f"wrote {', '.join(str(w) for w in written)} "
+            f"({tri.n_triangles} triangles, {tri.n_points} points)"
+        )
     return 0
 
 
@@ -300,13 +302,18 @@ def cmd_animate(args) -> int:
     tri = _triangulate_named(args.input, regions, rec)
     history = History(tri, rec.events, rec.times, rec.stage_times())
     try:
-        animate(history, out, fps=args.fps, max_frames=args.max_frames,
-                progress=True, color_by=args.color_by)
+        animate(
+            history,
+            out,
+            fps=args.fps,
+            max_frames=args.max_frames,
+            progress=True,
+            color_by=args.color_by,
+        )
     except (ValueError, OSError, ImportError, RuntimeError) as exc:
         raise _naming(out, exc) from exc
     if not args.quiet:
-        print(f"wrote {out} ({min(len(history), args.max_frames)} frames of "
-              f"{len(history)} steps)")
+        print(f"wrote {out} ({min(len(history), args.max_frames)} frames of {len(history)} steps)")
     return 0
 
 
@@ -318,8 +325,11 @@ def read_any_mesh(path, regions, instance):
         return read_mesh(path)
     if instance is None:
         # the region's vertices play the instance's points, as write_mesh numbers them
-        blocks = [np.asarray(r, float).reshape(-1, 2) for reg in regions
-                  for r in (reg.outer, *reg.holes, reg.points)]
+        blocks = [
+            np.asarray(r, float).reshape(-1, 2)
+            for reg in regions
+            for r in (reg.outer, *reg.holes, reg.points)
+        ]
         given = np.vstack(blocks)
         instance = {"points_x": given[:, 0].tolist(), "points_y": given[:, 1].tolist()}
     pts, edges = read_cgshop_solution(path, instance)
@@ -355,8 +365,11 @@ def cmd_verify(args) -> int:
             print(f"component {k}:")
         print(c.summary())
     verdict = "accepted" if ok else "rejected"
-    print(f"{args.mesh}: {verdict} (valid and no angle above 90 deg + {args.angle_tol:g} rad)"
-          if ok else f"{args.mesh}: {verdict}")
+    print(
+        f"{args.mesh}: {verdict} (valid and no angle above 90 deg + {args.angle_tol:g} rad)"
+        if ok
+        else f"{args.mesh}: {verdict}"
+    )
     return 0 if ok else 1
 
 
@@ -380,8 +393,10 @@ def cmd_demo(args) -> int:
         _close(rec)
     wall = time.perf_counter() - t0
     cert = certify([region], tri.points, tri.triangles)[0]
-    print(f"meshed the built-in region {DEMO_EXAMPLE!r} "
-          f"({region.n_vertices} vertices, {len(region.holes)} holes) in {wall:.2f} s")
+    print(
+        f"meshed the built-in region {DEMO_EXAMPLE!r} "
+        f"({region.n_vertices} vertices, {len(region.holes)} holes) in {wall:.2f} s"
+    )
     print(cert.summary())
     written = []
     mesh_path = out / f"{DEMO_EXAMPLE}.json"
@@ -419,8 +434,10 @@ def cmd_examples(args) -> int:
     width = max(len(n) for n in examples.names())
     for name in examples.names():
         r = examples.get(name)
-        print(f"{name:<{width}}  {r.n_vertices:3d} vertices, {len(r.holes)} holes, "
-              f"{len(r.points)} point holes: {examples.describe(name)}")
+        print(
+            f"{name:<{width}}  {r.n_vertices:3d} vertices, {len(r.holes)} holes, "
+            f"{len(r.points)} point holes: {examples.describe(name)}"
+        )
     return 0
 
 
@@ -436,21 +453,32 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="nonobtuse", description="Nonobtuse triangulation of polygonal regions "
-                "(Bern, Mitchell and Ruppert).")
+    p = _Parser(
+        prog="nonobtuse",
+        description="Nonobtuse triangulation of polygonal regions (Bern, Mitchell and Ruppert).",
+    )
     p.add_argument("--version", action="version", version=_version())
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     m = sub.add_parser("mesh", help="triangulate a region and write the mesh")
     m.add_argument("input", metavar="INPUT", help="region file or built-in name")
-    m.add_argument("-o", "--output", required=True, metavar="OUTPUT",
-                   help="mesh file; the suffix picks the format (.vtu, .msh, .json, "
-                        ".solution.json, .node, ...)")
+    m.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="OUTPUT",
+        help="mesh file; the suffix picks the format (.vtu, .msh, .json, "
+        ".solution.json, .node, ...)",
+    )
     m.add_argument("--png", metavar="FILE", help="also draw the mesh to a PNG")
-    m.add_argument("--stats", action="store_true",
-                   help="print sizes, the largest angle, the certificate and time per stage")
-    m.add_argument("--points", metavar="FILE",
-                   help="extra point holes: JSON [[x, y], ...] or lines 'x y'")
+    m.add_argument(
+        "--stats",
+        action="store_true",
+        help="print sizes, the largest angle, the certificate and time per stage",
+    )
+    m.add_argument(
+        "--points", metavar="FILE", help="extra point holes: JSON [[x, y], ...] or lines 'x y'"
+    )
     m.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
     m.set_defaults(func=cmd_mesh)
 
@@ -465,10 +493,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     v = sub.add_parser("verify", help="certify a mesh file against its region (exit 1 if not)")
     v.add_argument("mesh", metavar="MESH", help="mesh file (any format `mesh` writes)")
-    v.add_argument("--region", required=True, metavar="INPUT",
-                   help="region file or built-in name")
-    v.add_argument("--angle-tol", type=float, default=1e-10,
-                   help="radians an angle may exceed 90 degrees by (default 1e-10)")
+    v.add_argument("--region", required=True, metavar="INPUT", help="region file or built-in name")
+    v.add_argument(
+        "--angle-tol",
+        type=float,
+        default=1e-10,
+        help="radians an angle may exceed 90 degrees by (default 1e-10)",
+    )
     v.set_defaults(func=cmd_verify)
 
     d = sub.add_parser("demo", help=f"mesh, verify, draw and animate the {DEMO_EXAMPLE!r} example")

@@ -607,7 +607,12 @@ class StepRenderer:
     def _add_caption(self, state):
         """The state's caption at the figure's top left (both render paths)."""
         return self.figure.text(
-            0.01, 1.0 - 0.02, self._caption(state), ha="left", va="top", fontsize=8,
+            0.01,
+            1.0 - 0.02,
+            self._caption(state),
+            ha="left",
+            va="top",
+            fontsize=8,
             family="monospace",
         )
 

@@ -111,8 +111,18 @@ def write_inputs(d: Path) -> dict[str, tuple[Path, object]]:
     return out
 
 
-OUTPUTS = [".vtu", ".msh", ".xdmf", ".obj", ".ply", ".off", ".stl", ".json", ".node",
-           ".solution.json"]
+OUTPUTS = [
+    ".vtu",
+    ".msh",
+    ".xdmf",
+    ".obj",
+    ".ply",
+    ".off",
+    ".stl",
+    ".json",
+    ".node",
+    ".solution.json",
+]
 
 
 @pytest.fixture(scope="module")
@@ -163,8 +173,10 @@ def check_solution(path, ref, region, instance_path):
         inst = json.loads(Path(instance_path).read_text())
         assert sol["instance_uid"] == inst["instance_uid"]
     else:
-        blocks = [np.asarray(r, float).reshape(-1, 2)
-                  for r in (region.outer, *region.holes, region.points)]
+        blocks = [
+            np.asarray(r, float).reshape(-1, 2)
+            for r in (region.outer, *region.holes, region.points)
+        ]
         given = np.vstack(blocks)
         inst = {"points_x": given[:, 0].tolist(), "points_y": given[:, 1].tolist()}
     pts, edges = read_cgshop_solution(path, inst)
@@ -307,8 +319,14 @@ def test_stats_and_png(tmp_path, capsys):
     out, png = tmp_path / "m.msh", tmp_path / "m.png"
     code, stdout, err = run(["mesh", "star", "-o", out, "--png", png, "--stats"], capsys)
     assert code == 0, err
-    for word in ("triangles per vertex", "largest angle", "excess", "time per stage",
-                 "subdivision", "VALID"):
+    for word in (
+        "triangles per vertex",
+        "largest angle",
+        "excess",
+        "time per stage",
+        "subdivision",
+        "VALID",
+    ):
         assert word in stdout
     assert png.read_bytes().startswith(b"\x89PNG")
     pts, tris = read_mesh(out)
@@ -366,22 +384,33 @@ def _env():
 
 def test_python_m_mesh_and_bad_input(tmp_path):
     out = tmp_path / "m.vtu"
-    r = subprocess.run([sys.executable, "-m", "nonobtuse", "mesh", "l-shape", "-o", str(out)],
-                       capture_output=True, text=True, env=_env(), cwd=tmp_path)
+    r = subprocess.run(
+        [sys.executable, "-m", "nonobtuse", "mesh", "l-shape", "-o", str(out)],
+        capture_output=True,
+        text=True,
+        env=_env(),
+        cwd=tmp_path,
+    )
     assert r.returncode == 0, r.stderr
     assert r.stderr == ""
     pts, tris = read_mesh(out)
     certify(examples.get("l-shape"), pts, tris)
-    r = subprocess.run([sys.executable, "-m", "nonobtuse", "mesh", "nope.json", "-o", "x.vtu"],
-                       capture_output=True, text=True, env=_env(), cwd=tmp_path)
+    r = subprocess.run(
+        [sys.executable, "-m", "nonobtuse", "mesh", "nope.json", "-o", "x.vtu"],
+        capture_output=True,
+        text=True,
+        env=_env(),
+        cwd=tmp_path,
+    )
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1 and "nope.json" in r.stderr
     assert not (tmp_path / "x.vtu").exists()
 
 
 def test_python_m_examples():
-    r = subprocess.run([sys.executable, "-m", "nonobtuse", "examples"], capture_output=True,
-                       text=True, env=_env())
+    r = subprocess.run(
+        [sys.executable, "-m", "nonobtuse", "examples"], capture_output=True, text=True, env=_env()
+    )
     assert r.returncode == 0 and "fig11" in r.stdout
 
 
@@ -400,10 +429,14 @@ def test_triangle_files_zero_based_and_malformed(tmp_path):
     ele = (tmp_path / "a.ele").read_text().splitlines()
     assert node[1].split()[:2] == [str(tri.n_points), "2"]
     # renumber from 0, as Triangle's -z switch writes
-    (tmp_path / "b.node").write_text("\n".join(
-        [node[1]] + [" ".join([str(int(r.split()[0]) - 1), *r.split()[1:]]) for r in node[2:]]))
-    (tmp_path / "b.ele").write_text("\n".join(
-        [ele[1]] + [" ".join([str(int(v) - 1) for v in r.split()[:4]]) for r in ele[2:]]))
+    (tmp_path / "b.node").write_text(
+        "\n".join(
+            [node[1]] + [" ".join([str(int(r.split()[0]) - 1), *r.split()[1:]]) for r in node[2:]]
+        )
+    )
+    (tmp_path / "b.ele").write_text(
+        "\n".join([ele[1]] + [" ".join([str(int(v) - 1) for v in r.split()[:4]]) for r in ele[2:]])
+    )
     pts, tris = read_mesh(tmp_path / "b.node")
     np.testing.assert_array_equal(pts, tri.points)
     np.testing.assert_array_equal(tris, tri.triangles)

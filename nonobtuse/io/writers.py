@@ -254,8 +254,12 @@ def write_mesh(tri, path, *, instance=None, instance_uid: str | None = None) -> 
     path = Path(path)
     fmt = mesh_format(path)
     if fmt == "cgshop-solution":
-        sol = to_cgshop_solution(tri, instance=instance, instance_uid=instance_uid,
-                                 default_uid=path.name[: -len(".solution.json")])
+        sol = to_cgshop_solution(
+            tri,
+            instance=instance,
+            instance_uid=instance_uid,
+            default_uid=path.name[: -len(".solution.json")],
+        )
         return _atomic(path, lambda p: _dump_json(sol, p))
     if fmt == "json":
         pts, tris, kinds = _arrays(tri)
@@ -288,11 +292,14 @@ def write_mesh(tri, path, *, instance=None, instance_uid: str | None = None) -> 
         try:
             meshio.write(p, mesh, file_format=fmt)
         except ImportError as exc:
-            raise ImportError(f"{path}: writing {fmt} needs {exc.name or 'a package'}: "
-                              f"pip install {exc.name or 'h5py'}") from exc
+            raise ImportError(
+                f"{path}: writing {fmt} needs {exc.name or 'a package'}: "
+                f"pip install {exc.name or 'h5py'}"
+            ) from exc
         except Exception as exc:  # meshio's writers raise anything; name the file
-            raise ValueError(f"{path}: meshio could not write {fmt}: "
-                             f"{type(exc).__name__}: {exc}") from exc
+            raise ValueError(
+                f"{path}: meshio could not write {fmt}: {type(exc).__name__}: {exc}"
+            ) from exc
 
     return _atomic(path, write)
 
@@ -316,8 +323,9 @@ def _atomic_pair(tri, stem: Path):
             for i, ((x, y), m) in enumerate(zip(pts.tolist(), marker.tolist(), strict=True)):
                 f.write(f"{i + 1} {x!r} {y!r} {m}\n")
         with open(base.with_suffix(".ele"), "w", encoding="ascii") as f:
-            f.write("# construction codes: "
-                    + ", ".join(f"{c} {n}" for n, c in legend.items()) + "\n")
+            f.write(
+                "# construction codes: " + ", ".join(f"{c} {n}" for n, c in legend.items()) + "\n"
+            )
             f.write(f"{len(tris)} 3 1\n")
             for i, ((a, b, c), k) in enumerate(zip(tris.tolist(), codes.tolist(), strict=True)):
                 f.write(f"{i + 1} {a + 1} {b + 1} {c + 1} {k}\n")
@@ -373,18 +381,23 @@ def to_cgshop_solution(tri, *, instance=None, instance_uid=None, default_uid="no
         if inst.get("content_type") not in (None, "CG_SHOP_2025_Instance"):
             kind = inst.get("content_type")
             raise ValueError(f"not a CG:SHOP 2025 instance: content_type {kind!r}")
-        given = np.column_stack([
-            [float(parse_coordinate(v)) for v in inst["points_x"]],
-            [float(parse_coordinate(v)) for v in inst["points_y"]],
-        ]).reshape(-1, 2)
+        given = np.column_stack(
+            [
+                [float(parse_coordinate(v)) for v in inst["points_x"]],
+                [float(parse_coordinate(v)) for v in inst["points_y"]],
+            ]
+        ).reshape(-1, 2)
         uid = instance_uid or inst.get("instance_uid") or default_uid
     else:
         regions = getattr(tri, "region", None)
         if regions is None:
             raise ValueError("a CG:SHOP solution needs the instance or the mesh's region")
         regions = regions if isinstance(regions, list) else [regions]
-        blocks = [np.asarray(r, float).reshape(-1, 2) for reg in regions
-                  for r in (reg.outer, *reg.holes, reg.points)]
+        blocks = [
+            np.asarray(r, float).reshape(-1, 2)
+            for reg in regions
+            for r in (reg.outer, *reg.holes, reg.points)
+        ]
         given = np.vstack(blocks) if blocks else np.zeros((0, 2))
         uid = instance_uid or default_uid
     index = {(x, y): i for i, (x, y) in enumerate(pts.tolist())}
@@ -431,8 +444,12 @@ def read_cgshop_solution(path, instance):
     inst = _load_instance(instance)
     xs = list(inst["points_x"]) + list(sol["steiner_points_x"])
     ys = list(inst["points_y"]) + list(sol["steiner_points_y"])
-    pts = np.array([[float(parse_coordinate(x)), float(parse_coordinate(y))]
-                    for x, y in zip(xs, ys, strict=True)]).reshape(-1, 2)
+    pts = np.array(
+        [
+            [float(parse_coordinate(x)), float(parse_coordinate(y))]
+            for x, y in zip(xs, ys, strict=True)
+        ]
+    ).reshape(-1, 2)
     return pts, np.asarray(sol["edges"], dtype=np.int64).reshape(-1, 2)
 
 
@@ -471,8 +488,9 @@ def triangles_from_edges(points, edges) -> np.ndarray:
     a = np.flatnonzero(lead)
     tri = np.column_stack([u[a], u[nxt[a]], u[nxt[nxt[a]]]])
     p = pts[tri]
-    area2 = ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
-             - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+    area2 = (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) - (p[:, 1, 1] - p[:, 0, 1]) * (
+        p[:, 2, 0] - p[:, 0, 0]
+    )
     return tri[area2 > 0]
 
 
@@ -496,8 +514,10 @@ def read_mesh(path) -> tuple[np.ndarray, np.ndarray]:
     path = Path(path)
     fmt = mesh_format(path)
     if fmt == "cgshop-solution":
-        raise ValueError(f"{path}: a CG:SHOP solution lists edges, not triangles; "
-                         "use read_cgshop_solution(path, instance)")
+        raise ValueError(
+            f"{path}: a CG:SHOP solution lists edges, not triangles; "
+            "use read_cgshop_solution(path, instance)"
+        )
     if fmt == "json":
         with open(path, encoding="utf-8") as f:
             try:
@@ -517,8 +537,9 @@ def read_mesh(path) -> tuple[np.ndarray, np.ndarray]:
         with np.errstate(over="ignore"):  # meshio's STL size check overflows a uint32
             mesh = meshio.read(path, file_format=fmt)
     except Exception as exc:  # meshio's readers raise anything; name the file
-        raise ValueError(f"{path}: meshio could not read it as {fmt}: "
-                         f"{type(exc).__name__}: {exc}") from exc
+        raise ValueError(
+            f"{path}: meshio could not read it as {fmt}: {type(exc).__name__}: {exc}"
+        ) from exc
     blocks = [c.data for c in mesh.cells if c.type == "triangle"]
     if not blocks:
         raise ValueError(f"{path}: no triangles in the file")
@@ -552,7 +573,7 @@ def _table(path: Path, min_cols: int, what: str):
         header = [int(v) for v in rows[0][1:]]
     except ValueError as exc:
         raise ValueError(f"{path}: malformed header line: {exc}") from exc
-    body = rows[1: count + 1]
+    body = rows[1 : count + 1]
     if len(body) != count:
         raise ValueError(f"{path}: header says {count} {what}, found {len(body)}")
     short = [k for k, r in enumerate(body) if len(r) < min_cols]

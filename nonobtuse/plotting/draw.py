@@ -150,8 +150,10 @@ class _Scene:
             self.focus_region = obj.focus_region
             self.focus_triangles = obj.focus_triangles
             c = obj.counters
-            angle = "" if math.isnan(c["max_angle"]) else (
-                f", largest angle {math.degrees(c['max_angle']):.6f}\u00b0"
+            angle = (
+                ""
+                if math.isnan(c["max_angle"])
+                else (f", largest angle {math.degrees(c['max_angle']):.6f}\u00b0")
             )
             self.title = (
                 f"step {obj.index}: {obj.describe()}\n"
@@ -311,8 +313,12 @@ def draw(
             used["constructions"] = list(colours)
         ax.add_collection(
             PolyCollection(
-                verts, facecolors=faces, edgecolors="#333333", linewidths=thin,
-                antialiased=ntri < 50000, zorder=2,
+                verts,
+                facecolors=faces,
+                edgecolors="#333333",
+                linewidths=thin,
+                antialiased=ntri < 50000,
+                zorder=2,
             )
         )
 
@@ -324,9 +330,17 @@ def draw(
         alpha = 0.25 if ntri else 0.45
         ax.add_collection(
             EllipseCollection(
-                2 * d[:, 2], 2 * d[:, 2], np.zeros(len(d)), units="xy",
-                offsets=d[:, :2], offset_transform=ax.transData,
-                facecolors=face, edgecolors=face, linewidths=0.6, alpha=alpha, zorder=3,
+                2 * d[:, 2],
+                2 * d[:, 2],
+                np.zeros(len(d)),
+                units="xy",
+                offsets=d[:, :2],
+                offset_transform=ax.transData,
+                facecolors=face,
+                edgecolors=face,
+                linewidths=0.6,
+                alpha=alpha,
+                zorder=3,
             )
         )
         used["disks"] = list(colours)
@@ -346,12 +360,22 @@ def draw(
         if scene.focus_region is not None:
             poly = sample_arc_polygons([scene.focus_region], scene.region_disks)[0]
             if len(poly):
-                ax.add_collection(PolyCollection([poly], facecolors="none", edgecolors=HIGHLIGHT,
-                                                 linewidths=2.0, zorder=6))
+                ax.add_collection(
+                    PolyCollection(
+                        [poly], facecolors="none", edgecolors=HIGHLIGHT, linewidths=2.0, zorder=6
+                    )
+                )
         ft = scene.focus_triangles
         if ft.stop > ft.start:
-            ax.add_collection(PolyCollection(scene.points[scene.triangles[ft]], facecolors="none",
-                                             edgecolors=HIGHLIGHT, linewidths=1.2, zorder=6))
+            ax.add_collection(
+                PolyCollection(
+                    scene.points[scene.triangles[ft]],
+                    facecolors="none",
+                    edgecolors=HIGHLIGHT,
+                    linewidths=1.2,
+                    zorder=6,
+                )
+            )
 
     lo, hi = scene.bounds()
     pad = 0.03 * max(hi - lo)
@@ -364,8 +388,14 @@ def draw(
         ax.set_title(title if isinstance(title, str) else scene.title, fontsize=9)
     handles = legend_handles(**used)
     if legend and handles:
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
-                  frameon=False, borderaxespad=0.0)
+        ax.legend(
+            handles=handles,
+            loc="upper left",
+            bbox_to_anchor=(1.01, 1.0),
+            fontsize=7,
+            frameon=False,
+            borderaxespad=0.0,
+        )
     return ax
 
 
@@ -375,12 +405,15 @@ def legend_handles(disks=(), cases=(), constructions=(), angle_bins=()) -> list:
 
     out = []
     colours = _colour_list(list(cases), CASE_COLOURS)
-    out += [Patch(facecolor=c, edgecolor="#555555", label=f"region: {k}")
-            for k, c in colours.items()]
+    out += [
+        Patch(facecolor=c, edgecolor="#555555", label=f"region: {k}") for k, c in colours.items()
+    ]
     colours = _colour_list(list(constructions), CONSTRUCTION_COLOURS)
     out += [Patch(facecolor=c, edgecolor="k", label=k) for k, c in colours.items()]
-    out += [Patch(facecolor=ANGLE_BINS[b][1], edgecolor="k",
-                  label=f"largest angle {ANGLE_BINS[b][0]}") for b in angle_bins]
+    out += [
+        Patch(facecolor=ANGLE_BINS[b][1], edgecolor="k", label=f"largest angle {ANGLE_BINS[b][0]}")
+        for b in angle_bins
+    ]
     colours = _colour_list(list(disks), DISK_COLOURS)
     out += [Patch(facecolor=c, alpha=0.6, label=f"{k} disk") for k, c in colours.items()]
     return out
@@ -463,8 +496,17 @@ def _progress(total, enabled, desc):
     return tqdm(total=total, desc=desc, file=sys.stderr, unit="frame", leave=False)
 
 
-def animate(history, path, fps: int = 10, max_frames: int = 200, progress: bool = True,
-            *, figsize=None, dpi: int = 90, **kwargs) -> Path:
+def animate(
+    history,
+    path,
+    fps: int = 10,
+    max_frames: int = 200,
+    progress: bool = True,
+    *,
+    figsize=None,
+    dpi: int = 90,
+    **kwargs,
+) -> Path:
     """Write an animation of the algorithm's steps: a GIF, or an MP4 through ffmpeg.
 
     Parameters
@@ -543,16 +585,43 @@ def animate(history, path, fps: int = 10, max_frames: int = 200, progress: bool 
             images = [Image.fromarray(render(i)).quantize(colors=255) for i in frames]
             durations = [int(round(1000 / fps))] * len(images)
             durations[-1] = max(durations[-1], 2000)
-            images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
-                           duration=durations, loop=0, optimize=False, disposal=1)
+            images[0].save(
+                tmp,
+                format="GIF",
+                save_all=True,
+                append_images=images[1:],
+                duration=durations,
+                loop=0,
+                optimize=False,
+                disposal=1,
+            )
         else:
             first = render(frames[0])
             h, w = first.shape[:2]
             assert ffmpeg is not None
-            cmd = [ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24",
-                   "-s", f"{w}x{h}", "-r", str(fps), "-i", "-",
-                   "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
-                   "-f", "mp4", tmp]
+            cmd = [
+                ffmpeg,
+                "-y",
+                "-loglevel",
+                "error",
+                "-f",
+                "rawvideo",
+                "-pix_fmt",
+                "rgb24",
+                "-s",
+                f"{w}x{h}",
+                "-r",
+                str(fps),
+                "-i",
+                "-",
+                "-vf",
+                "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                "-pix_fmt",
+                "yuv420p",
+                "-f",
+                "mp4",
+                tmp,
+            ]
             proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
             pipe, errs = proc.stdin, proc.stderr
             assert pipe is not None and errs is not None
