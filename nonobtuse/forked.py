@@ -128,19 +128,33 @@ def _finish(child, patience=None):
     try:
         ready, _, _ = select.select([child.pipe], [], [], patience)
         if not ready:
-            os.kill(child.pid, signal.SIGKILL)
+            _kill(child)
             raise EOFError("no answer in time")
         ok, value = pickle.load(child.pipe)
     except (EOFError, OSError, pickle.UnpicklingError):
         ok, value = False, None
     finally:
         child.pipe.close()
-        _, status = os.waitpid(child.pid, 0)
-        child.exitcode = os.waitstatus_to_exitcode(status)
+        _reap(child)
     return (True, value) if ok else (False, None)
 
 
+def _reap(child):
+    try:
+        _, status = os.waitpid(child.pid, 0)
+    except ChildProcessError:  # reaped already (SIGCHLD ignored by the application)
+        return
+    child.exitcode = os.waitstatus_to_exitcode(status)
+
+
 def _stop(child):
-    os.kill(child.pid, signal.SIGKILL)
+    _kill(child)
     child.pipe.close()
-    os.waitpid(child.pid, 0)
+    _reap(child)
+
+
+def _kill(child):
+    try:
+        os.kill(child.pid, signal.SIGKILL)
+    except ProcessLookupError:  # gone already
+        pass

@@ -123,3 +123,14 @@ def test_children_only_on_linux(monkeypatch):
     assert not forked.usable()
     monkeypatch.setattr(forked.sys, "platform", "linux")
     assert forked.usable() == hasattr(os, "fork")
+
+
+def test_with_sigchld_ignored_the_children_reap_themselves(two_cores):
+    import signal
+
+    before = signal.signal(signal.SIGCHLD, signal.SIG_IGN)
+    try:
+        there, here, redone = forked.beside(lambda: np.arange(3), lambda: "here")
+    finally:
+        signal.signal(signal.SIGCHLD, before)
+    assert not redone and here == "here" and np.array_equal(there, np.arange(3))
