@@ -13,6 +13,7 @@ import shapes
 from hypothesis import HealthCheck, given, settings
 from test_collapse import assembled_of, check_mesh
 
+import nonobtuse
 from nonobtuse import forked
 from nonobtuse.triangulation import collapse as col
 from nonobtuse.triangulation import halves
@@ -57,7 +58,9 @@ def test_on_a_bigger_mesh_the_seam_costs_next_to_nothing(split_all):
 
 
 def test_the_halves_are_cut_where_the_centroids_median_is(split_all):
-    (points, triangles, _), _ = assembled_of(shapes.comb())
+    region = shapes.comb()
+    (points, triangles, _), _ = assembled_of(region)
+    assert nonobtuse.verify(region, points, triangles).valid
     half = halves._halves(points, triangles)
     assert abs(int(half.sum()) - len(triangles) / 2) <= 0.5
     # the comb is wider than tall: the cut is along x
@@ -72,7 +75,8 @@ def test_the_halves_are_cut_where_the_centroids_median_is(split_all):
 
 
 def test_a_child_process_and_one_process_give_the_same_bits(split_all, monkeypatch):
-    given_mesh, protected = assembled_of(shapes.five_holes())
+    region = shapes.five_holes()
+    given_mesh, protected = assembled_of(region)
     children, real_start = [], forked._start
 
     def start(job):
@@ -82,6 +86,7 @@ def test_a_child_process_and_one_process_give_the_same_bits(split_all, monkeypat
     monkeypatch.setattr(forked, "_start", start)
     two = halves.collapse_in_halves(*given_mesh, protected)
     assert len(children) == 1 and children[0].exitcode == 0
+    check_mesh(region, given_mesh, two, protected)  # and the others are its bits
     monkeypatch.setattr(forked, "ENABLED", False)
     one = halves.collapse_in_halves(*given_mesh, protected)
     assert len(children) == 1
@@ -93,11 +98,12 @@ def test_a_child_process_and_one_process_give_the_same_bits(split_all, monkeypat
 
 
 def test_small_meshes_are_collapsed_whole():
-    given_mesh, protected = assembled_of(shapes.five_holes())
+    region = shapes.five_holes()
+    given_mesh, protected = assembled_of(region)
     assert len(given_mesh[1]) < halves.SPLIT_MIN
-    assert bits(halves.collapse_in_halves(*given_mesh, protected)) == bits(
-        col.collapse(*given_mesh, protected)
-    )
+    after = halves.collapse_in_halves(*given_mesh, protected)
+    assert bits(after) == bits(col.collapse(*given_mesh, protected))
+    check_mesh(region, given_mesh, after, protected)
 
 
 def test_the_seam_rounds_start_from_the_seam(split_all, monkeypatch):

@@ -99,8 +99,9 @@ def test_the_halved_meshes_verify_and_match(shape, halves_early, monkeypatch):
     one = nonobtuse.triangulate(region)
     assert two.points.tobytes() == one.points.tobytes()
     assert np.array_equal(two.triangles, one.triangles)
-    cert = two.verify()
-    assert cert.valid and cert.ok(1e-10), cert.summary()
+    for mesh in (two, one):
+        cert = mesh.verify()
+        assert cert.valid and cert.ok(1e-10), cert.summary()
 
 
 def test_a_child_that_dies_is_redone_after_the_first_half(halves_early, monkeypatch):
