@@ -124,12 +124,18 @@ def collapse(points, triangles, kinds, protected):
         input vertices stay first), the new points come after them; new
         triangles are labelled :data:`~.simplify.SIMPLIFIED`.
     """
-    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    tris = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
-    labels = np.asarray(kinds, dtype=object)
-    fixed = np.asarray(protected, bool)
-    pts, tris, labels, _, _ = collapse_rounds(pts, tris, labels, fixed)
+    pts, tris, labels, _, _ = collapse_rounds(*mesh_arrays(points, triangles, kinds, protected))
     return pts, tris, labels
+
+
+def mesh_arrays(points, triangles, kinds, protected):
+    """:func:`collapse`'s arguments as the arrays its rounds take (no copy when they are)."""
+    return (
+        np.asarray(points, dtype=np.float64).reshape(-1, 2),
+        np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3),
+        np.asarray(kinds, dtype=object),
+        np.asarray(protected, bool),
+    )
 
 
 def collapse_rounds(pts, tris, labels, fixed, dirty=None):

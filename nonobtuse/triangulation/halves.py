@@ -49,10 +49,7 @@ def collapse_in_halves(points, triangles, kinds, protected):
     Same parameters and returns: the kept points in their order, the new
     points after them (the first half's, the second's, then the seam's).
     """
-    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    tris = np.asarray(triangles).astype(np.int64, copy=False).reshape(-1, 3)
-    labels = np.asarray(kinds, dtype=object)
-    fixed = np.asarray(protected, bool)
+    pts, tris, labels, fixed = col.mesh_arrays(points, triangles, kinds, protected)
     if len(tris) < max(SPLIT_MIN, 4):
         return col.collapse(pts, tris, labels, fixed)
     halves = _halves(pts, tris)
@@ -92,13 +89,7 @@ def _unchanged(pts, tris, labels, mine):
     """The triangles ``mine`` as :func:`_solve` returns a part (none of them moved)."""
     none = np.zeros(len(pts), bool)
     p, t, k, _, where = _half_problem(pts, tris, labels, none, none, mine)
-    return (p, t, *_codes(k), where)
-
-
-def _codes(labels):
-    """Kind labels as (codes, names): a few names, not a Python string per triangle, to pickle."""
-    names, codes = np.unique(labels.astype(str), return_inverse=True)
-    return codes.astype(np.int32), names
+    return p, t, k, where
 
 
 def _halves(pts, tris):
@@ -130,11 +121,15 @@ def _half_problem(pts, tris, labels, fixed, seam, mine):
 
 
 def _solve(problem, dirty=None):
-    """A half collapsed: (points, triangles, kind codes, kind names, global index or -1)."""
+    """A half collapsed: (points, triangles, kinds, global index or -1).
+
+    (The kinds, an object array of a few distinct strings, pickle in
+    milliseconds: pickle writes each string once.)
+    """
     p, t, k, f, where = problem
     out_p, out_t, out_k, _, origin = col.collapse_rounds(p, t, k, f, dirty)
     glob = np.where(origin >= 0, where[np.maximum(origin, 0)], -1)
-    return (out_p, out_t, *_codes(out_k), glob)
+    return out_p, out_t, out_k, glob
 
 
 def _run_both(problem):
@@ -156,18 +151,18 @@ def _join(pts, fixed, seam, done):
     """
     n = len(pts)
     kept = np.zeros(n, bool)
-    for _, _, _, _, glob in done:
+    for _, _, _, glob in done:
         kept[glob[glob >= 0]] = True
     index = np.full(n, -1)
     index[kept] = np.arange(int(kept.sum()))
     blocks_p, blocks_t, blocks_k = [pts[kept]], [], []
     start = int(kept.sum())
-    for out_p, out_t, codes, names, glob in done:
+    for out_p, out_t, out_k, glob in done:
         new = glob < 0
         local = np.where(new, start + np.cumsum(new) - 1, index[np.maximum(glob, 0)])
         blocks_p.append(out_p[new])
         blocks_t.append(local[out_t])
-        blocks_k.append(names.astype(object)[codes])
+        blocks_k.append(out_k)
         start += int(new.sum())
     merged_pts = np.concatenate(blocks_p)
     protected = np.zeros(len(merged_pts), bool)
