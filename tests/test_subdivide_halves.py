@@ -117,9 +117,10 @@ def test_the_halves_are_cut_at_the_middle_of_the_sides(halves_early, monkeypatch
     runs = []
     real = packmod._to_the_end
 
-    def to_the_end(b, queue, table, guard):
-        runs.append([len(sides) for sides, _, _ in queue])
-        return real(b, queue, table, guard)
+    def to_the_end(b, queue, table, guard, halve=False):
+        if not halve:  # a half (the whole subdivision is the call with halve)
+            runs.append([len(sides) for sides, _, _ in queue])
+        return real(b, queue, table, guard, halve)
 
     monkeypatch.setattr(forked, "ENABLED", False)
     monkeypatch.setattr(packmod, "_to_the_end", to_the_end)

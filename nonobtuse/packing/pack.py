@@ -929,24 +929,20 @@ class _Guard:
 
 def _subdivide_levels(b: _Builder, big, big_id):
     """:func:`_subdivide`'s levels, one after the other; a big level's regions in halves."""
-    final: list[tuple[tuple[Side, ...], int, Any]] = []
     b.extra_splits = 0
     guard = _Guard(100 * (len(b.verts) + len(b.region.points) + 10))
     # the queue holds (sides, where their arrays are in `table`, region id);
     # one level of the recursion is the queue's contents at a time
-    queue: list[tuple[Any, Any, int]] = [(big, None, big_id)]
-    table: SideArrays | None = None
-    while queue:
-        if len(queue) > 1 and sum(len(sides) for sides, _, _ in queue) >= HALVES_MIN_SIDES:
-            return final + _in_halves(b, queue, table, guard)
-        queue, table = _level(b, queue, table, final, guard)
-    return final
+    return _to_the_end(b, [(big, None, big_id)], None, guard, halve=True)
 
 
-def _to_the_end(b: _Builder, queue, table, guard):
-    """The final regions of ``queue``'s regions, level after level."""
+def _to_the_end(b: _Builder, queue, table, guard, halve=False):
+    """The final regions of ``queue``'s regions, level after level; with ``halve``,
+    from the first level of :data:`HALVES_MIN_SIDES` sides on in halves (:func:`_in_halves`)."""
     final: list[tuple[tuple[Side, ...], int, Any]] = []
     while queue:
+        if halve and len(queue) > 1 and sum(len(s) for s, _, _ in queue) >= HALVES_MIN_SIDES:
+            return final + _in_halves(b, queue, table, guard)
         queue, table = _level(b, queue, table, final, guard)
     return final
 

@@ -250,12 +250,12 @@ def _from_halves(pts, axis, cut, halves):
         seam = at[Delaunay(pts[at], qhull_options=QHULL).simplices]
         centre, r = _circumcircles(pts[seam])
         lo, hi = centre[:, axis] - r, centre[:, axis] + r
-        seam = seam[((lo <= cut) & (hi >= cut)) | ~np.isfinite(r)]
+        crossing = ((lo <= cut) & (hi >= cut)) | ~np.isfinite(r)
+        seam, centre, r = seam[crossing], centre[crossing], r[crossing]
         # a sample of neither half's crossing triangles may lie in a circle of the
         # seam's: it joins the seam's corners, and they are triangulated again
         if tree is None:
             tree = cKDTree(pts)
-        centre, r = _circumcircles(pts[seam])
         fine = np.isfinite(r)
         gap, nearest = tree.query(centre[fine], k=1)
         inside = nearest[(gap < r[fine] * (1 - 1e-9)) & ~near[nearest]]
