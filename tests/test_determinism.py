@@ -43,10 +43,10 @@ CASES = {
 
 #: (triangles, digest of the combinatorics) per case
 PINS: dict[str, tuple[int, str]] = {
-    "holes-10-s0": (515, "7b2a4b15b753604f"),
-    "simple-300-s0": (1946, "72ee490ae4049912"),
-    "simple-300-s1": (1907, "ac1e6339326d80f2"),
-    "star-300-s2": (1701, "3271d529c0b285b8"),
+    "holes-10-s0": (512, "ffab6301dd4bdcca"),
+    "simple-300-s0": (1950, "4a803368f638cd88"),
+    "simple-300-s1": (1863, "b6ac126bf6367017"),
+    "star-300-s2": (1673, "3d2cff99030f85ff"),
 }
 
 

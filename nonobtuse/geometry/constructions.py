@@ -170,6 +170,91 @@ def apollonius_many(is_circle, a, b, guess, *, max_iter=16):
     return sol, good
 
 
+def apollonius_roots(is_circle, a, b):
+    """The disks tangent to three sides in closed form, for many triples: (k, 2, 3), (k, 2).
+
+    Same sides as :func:`apollonius_many` (a line's equation ``(x - a).b = r``,
+    a circle's ``|x - a| = b[0] + r``).  Squaring a circle's equation makes
+    it ``|x - a|^2 = (r + rho)^2``; a line's, and the differences of two
+    circles', are linear in (x, y, r).  So three lines give one solution,
+    and otherwise two linear equations leave a line v0 + t d of (x, y, r)
+    on which the first circle's quadratic has at most two roots: every disk
+    tangent to the three sides in the region's way is one of them (Newton
+    from a sample finds only the one near it); for three lines, the third
+    line's plane meets that line once.  Returns the roots, in
+    coordinates about the first circle's centre (or the first line's point)
+    and then shifted back, and a mask of those that are real with r > 0;
+    their precision is that of the elimination, to be polished by
+    :func:`apollonius_many`.
+    """
+    is_circle = np.asarray(is_circle, dtype=bool)
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    k = len(a)
+    out = np.full((k, 2, 3), np.nan)
+    if not k:
+        return out, np.zeros((k, 2), bool)
+    with np.errstate(all="ignore"):
+        # the first circle, or the first line if there is none
+        c0 = np.where(is_circle.any(axis=1), is_circle.argmax(axis=1), 0)
+        rows = np.arange(k)
+        origin = a[rows, c0]
+        loc = a - origin[:, None, :]
+        scale = np.maximum(np.abs(loc).reshape(k, -1).max(axis=1), 1.0e-300)
+        scale = np.where(is_circle.any(axis=1), np.maximum(scale, b[rows, c0, 0]), scale)
+        loc = loc / scale[:, None, None]
+        rho = np.where(is_circle, b[:, :, 0] / scale[:, None], 0.0)
+        rho0 = rho[rows, c0]
+        # the linear rows (coefficients of x, y, r; right-hand side): a line's own,
+        # a circle's minus the first circle's (whose centre is the origin here)
+        nx = np.where(is_circle, -2.0 * loc[:, :, 0], b[:, :, 0])
+        ny = np.where(is_circle, -2.0 * loc[:, :, 1], b[:, :, 1])
+        nr = np.where(is_circle, -2.0 * (rho - rho0[:, None]), -1.0)
+        rhs = np.where(
+            is_circle,
+            rho**2 - rho0[:, None] ** 2 - (loc[:, :, 0] ** 2 + loc[:, :, 1] ** 2),
+            b[:, :, 0] * loc[:, :, 0] + b[:, :, 1] * loc[:, :, 1],
+        )
+        coef = np.stack((nx, ny, nr), axis=2)
+        # the two rows other than the first circle's (or line's)
+        other = np.where(c0[:, None] == 0, [1, 2], np.where(c0[:, None] == 1, [0, 2], [0, 1]))
+        r1 = coef[rows, other[:, 0]]
+        r2 = coef[rows, other[:, 1]]
+        h1, h2 = rhs[rows, other[:, 0]], rhs[rows, other[:, 1]]
+        d = np.cross(r1, r2)
+        g11, g12, g22 = (r1 * r1).sum(1), (r1 * r2).sum(1), (r2 * r2).sum(1)
+        gram = g11 * g22 - g12 * g12
+        # the point of least norm on both planes, then the line through it along d
+        l1 = (h1 * g22 - h2 * g12) / gram
+        l2 = (h2 * g11 - h1 * g12) / gram
+        v0 = l1[:, None] * r1 + l2[:, None] * r2
+        # three lines: where that line meets the first line's plane
+        lines = ~is_circle.any(axis=1)
+        first = coef[rows, c0]
+        t_line = (rhs[rows, c0] - (first * v0).sum(1)) / (first * d).sum(1)
+        # |(x, y)|^2 = (r + rho0)^2 on v0 + t d
+        qa = d[:, 0] ** 2 + d[:, 1] ** 2 - d[:, 2] ** 2
+        qb = v0[:, 0] * d[:, 0] + v0[:, 1] * d[:, 1] - (v0[:, 2] + rho0) * d[:, 2]
+        qc = v0[:, 0] ** 2 + v0[:, 1] ** 2 - (v0[:, 2] + rho0) ** 2
+        disc = qb * qb - qa * qc
+        root = np.sqrt(np.maximum(disc, 0.0))
+        # the stable pair of roots (one from the quotient), or the linear one
+        big = -(qb + np.where(qb >= 0, root, -root))
+        t1 = np.where(qa != 0, big / qa, -qc / (2.0 * qb))
+        t2 = np.where(big != 0, qc / big, np.nan)
+        real = (disc >= 0) & (gram > 1e-24 * g11 * g22)
+        for j, t in enumerate((t1, t2)):
+            out[:, j] = v0 + t[:, None] * d
+            out[~real, j] = np.nan
+        out[lines, 0] = v0[lines] + t_line[lines, None] * d[lines]
+        out[lines, 1] = np.nan
+        out[lines & ~(gram > 1e-24 * g11 * g22), 0] = np.nan
+        out[:, :, :] *= scale[:, None, None]
+        out[:, :, :2] += origin[:, None, :]
+    ok = np.isfinite(out).all(axis=2) & (out[:, :, 2] > 0)
+    return out, ok
+
+
 def tangency_point_circles(o1, r1, o2, r2):
     """Tangency point of two externally tangent circles, on the line of centres.
 

@@ -17,6 +17,14 @@ recursion stays shallow.  A disk that touches more than three sides (symmetric
 inputs: the disk inscribed in a regular polygon touches every edge) splits the
 polygon into as many pieces, one per gap between consecutive tangencies.
 
+A small polygon (:data:`TRIPLES_MAX` sides at most, most of the polygons of
+the later levels) skips the samples: every triple of its sides has at most
+two disks tangent to them in the region's way, found in closed form
+(:func:`~nonobtuse.geometry.constructions.apollonius_roots`) and polished
+by Newton, and the valid one that ranks first is taken (:func:`_enumerated`).
+Its Delaunay triangulation cost more than all of that (qhull takes some 6
+microseconds a sample, and a five-sided polygon has about 20 samples).
+
 The search runs on many polygons at once (:func:`find_split_disks`: the
 regions of one level of the recursion): the samples, circumcircles, rankings,
 Newton solves and distance checks of all of them are a few numpy operations on
@@ -38,7 +46,7 @@ import shapely
 from scipy.spatial import ConvexHull, Delaunay, QhullError, cKDTree
 
 from ..errors import ConstructionError
-from ..geometry.constructions import apollonius_many
+from ..geometry.constructions import apollonius_many, apollonius_roots
 from .arcpolygon import (
     TWO_PI,
     Side,
@@ -78,6 +86,12 @@ THREAD_CALL_COST = 40
 #: a polygon with this many samples or more is triangulated in two halves at once
 #: (:func:`_delaunay_halves`; a 10^5-vertex polygon's first round has 1.3 million)
 HALVES_MIN_SAMPLES = 200_000
+#: polygons of at most this many sides get the best of every triple of sides' disks
+#: (:func:`_enumerated`) instead of the sampled Voronoi vertices' (a 5-sided one has 10
+#: triples and some 20 samples, and qhull's 6 microseconds a sample are most of its cost)
+TRIPLES_MAX = 8
+#: ... so many polygons' triples at a time (bounds the temporaries)
+TRIPLES_CHUNK = 2048
 #: qhull's options: scaled, coplanar points kept, a point at infinity against cocircular ones
 QHULL = "Qbb Qc Qz Q12"
 #: rounds of :func:`_from_halves`'s triangulation of the samples near the cut, at most
@@ -442,13 +456,41 @@ def _candidates(local, origins, tri, lab, poly, offsets, allow, prefer):
     tp = poly[tl[:, 0]]
     m = np.diff(offsets)[tp]
     tl = tl - offsets[:-1][tp][:, None]
-    t0, t1, t2 = tl[:, 0], tl[:, 1], tl[:, 2]
-    s0, s1, s2 = (t1 - t0) + 2, (t2 - t1) + 2, m - t2 + t0 + 2
-    worst = np.maximum(np.maximum(s0, s1), s2)
-    keep = (worst < m) | allow[tp]
+    keep = _balanced(tl, m, allow[tp])
     if not keep.all():
-        tl, centres, radii, worst, tp, m = (a[keep] for a in (tl, centres, radii, worst, tp, m))
-        s0, s1, s2 = s0[keep], s1[keep], s2[keep]
+        tl, centres, radii, tp, m = (a[keep] for a in (tl, centres, radii, tp, m))
+    rank, smallest = _ranking(tl, tp, m, prefer[tp], radii)
+    tp = tp[rank]
+    start = np.ones(len(tp), bool)
+    start[1:] = tp[1:] != tp[:-1]
+    group = np.cumsum(start) - 1
+    pos = np.arange(len(tp)) - np.nonzero(start)[0][group]
+    return _Found(tp, tl[rank], centres[rank] + origins[tp], radii[rank], pos, smallest[rank])
+
+
+def _pieces(tl, m):
+    """The sizes of the three pieces that a disk on sides ``tl`` (sorted, (K, 3)) cuts off."""
+    t0, t1, t2 = tl[:, 0], tl[:, 1], tl[:, 2]
+    return (t1 - t0) + 2, (t2 - t1) + 2, m - t2 + t0 + 2
+
+
+def _balanced(tl, m, allow):
+    """(K,) the triples whose pieces are all smaller than the polygon (not three
+    consecutive sides), or any triple where ``allow``."""
+    s0, s1, s2 = _pieces(tl, m)
+    return (np.maximum(np.maximum(s0, s1), s2) < m) | allow
+
+
+def _ranking(tl, tp, m, prefer, radii):
+    """The order in which the candidate triples ``tl`` of polygons ``tp`` are tried, and
+    the smallest piece of each.
+
+    By polygon, then as :func:`find_split_disk` says (with ``prefer``, the
+    triple of that side and its neighbours first), the larger disk (``radii``)
+    first among equals.
+    """
+    s0, s1, s2 = _pieces(tl, m)
+    worst = np.maximum(np.maximum(s0, s1), s2)
     # Every split of an m-sided polygon into 3- and 4-sided pieces ends with
     # m - 3 four-sided regions whatever the choices, and with 2D + 4 - m
     # three-sided ones for D disks: so the fewest disks and triangles come from
@@ -459,18 +501,11 @@ def _candidates(local, origins, tri, lab, poly, offsets, allow, prefer):
     lopsided = worst > np.maximum(0.75 * m, 8)
     # with ``prefer``, the triples of that side and its two neighbours first
     # instead (and the balance does not count)
-    pref = prefer[tp]
-    wanted = np.sort(np.stack(((pref - 1) % m, pref, (pref + 1) % m), axis=1), axis=1)
-    hit = (pref >= 0) & (m >= 3) & np.all(tl == wanted, axis=1)
-    free = pref < 0
+    wanted = np.sort(np.stack(((prefer - 1) % m, prefer, (prefer + 1) % m), axis=1), axis=1)
+    hit = (prefer >= 0) & (m >= 3) & np.all(tl == wanted, axis=1)
+    free = prefer < 0
     rank = np.lexsort((-radii, worst * free, -n4 * free, n3 * free, lopsided & free, ~hit, tp))
-    tp = tp[rank]
-    start = np.ones(len(tp), bool)
-    start[1:] = tp[1:] != tp[:-1]
-    group = np.cumsum(start) - 1
-    pos = np.arange(len(tp)) - np.nonzero(start)[0][group]
-    smallest = np.minimum(np.minimum(s0, s1), s2)[rank]
-    return _Found(tp, tl[rank], centres[rank] + origins[tp], radii[rank], pos, smallest)
+    return rank, np.minimum(np.minimum(s0, s1), s2)
 
 
 class _Found:
@@ -529,7 +564,7 @@ def _within_many(arr: SideArrays, rows, t):
     return np.where(arr.is_arc[rows], in_arc, on_seg)
 
 
-def _check_disks(arr: SideArrays, dist, first, rows, disks, pc, pr):
+def _check_disks(arr: SideArrays, dist, first, rows, disks, pc, pr, touched=True):
     """:func:`validate_disk` for many disks at once.
 
     Disk i (row ``disks[i]``) is tangent to sides ``rows[i]`` (three rows of
@@ -537,7 +572,8 @@ def _check_disks(arr: SideArrays, dist, first, rows, disks, pc, pr):
     ``(pc[k], pr[k])`` are the disks and the other sides of their polygons to
     measure (every side within reach of the disk must be among them).
     Returns (valid, touched) where ``touched[i]`` lists the sides the valid
-    disk i touches, sorted, counted from its polygon's first row.
+    disk i touches, sorted, counted from its polygon's first row (with
+    ``touched`` False, only valid).
     """
     x, r = disks[:, :2], disks[:, 2]
     k = len(disks)
@@ -564,6 +600,8 @@ def _check_disks(arr: SideArrays, dist, first, rows, disks, pc, pr):
     order = np.lexsort((obj, tc))
     same = (tc[order][1:] == tc[order][:-1]) & (obj[order][1:] == obj[order][:-1])
     ok[tc[order][1:][same]] = False
+    if not touched:
+        return ok
     order = np.lexsort((trow, tc))
     tc, trow = tc[order], trow[order] - first[tc[order]]
     cuts = np.searchsorted(tc, np.arange(k + 1))
@@ -632,7 +670,10 @@ def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer, *, man
     times.  Each polygon gets the disk it would get alone (the same
     candidates, tried in the same order).  Cost: a Delaunay triangulation per
     polygon, and a fixed number of numpy operations on all of them together
-    per refinement and per candidate tried.
+    per refinement and per candidate tried; the polygons of at most
+    :data:`TRIPLES_MAX` sides take their disks from all triples of their sides
+    instead (:func:`_enumerated`), and only those left without one go on to
+    the samples.
 
     With ``many``, a polygon of at least :data:`MANY_MIN` sides gets a list
     of disjoint disks (:func:`_many_disks`), the first one the disk it would
@@ -643,6 +684,21 @@ def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer, *, man
     todo = np.arange(len(offsets) - 1)
     allow = np.asarray(allow_consecutive, dtype=bool)
     pref = np.array([-1 if p is None else p for p in prefer], dtype=np.int64)
+    small = np.flatnonzero(np.diff(offsets) <= TRIPLES_MAX)
+    if len(small):
+        got = _enumerated(arr, offsets, small, allow[small], pref[small])
+        for q, res in got.items():
+            results[q] = [res] if many else res
+        # the rest (and any small one without a valid disk) from samples
+        rest = np.array([q for q in todo.tolist() if results[q] is None], dtype=np.int64)
+        if not len(rest):
+            return results
+        if len(rest) < len(todo):
+            sizes = np.diff(offsets)[rest]
+            shift = offsets[rest] - np.cumsum(sizes) + sizes
+            arr = arr.take(np.repeat(shift, sizes) + np.arange(sizes.sum()))
+            offsets = np.concatenate(([0], np.cumsum(sizes)))
+            todo, allow, pref = rest, allow[rest], pref[rest]
     counts = _initial_counts(arr)
     lengths = arr.lengths()
     for attempt in range(MAX_REFINE):
@@ -677,6 +733,105 @@ def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer, *, man
         offsets = np.concatenate(([0], np.cumsum([len(r) for r in rows])))
         todo, allow, pref = todo[left], allow[left], pref[left]
     return results
+
+
+def _enumerated(arr: SideArrays, offsets, polys, allow, prefer):
+    """The split disks of small polygons, from every triple of their sides.
+
+    For each polygon ``polys[i]`` (rows ``offsets[q]:offsets[q + 1]`` of
+    ``arr``, at most :data:`TRIPLES_MAX` of them): every triple of its sides
+    that :func:`_balanced` admits, both disks tangent to them in the
+    region's way (:func:`~nonobtuse.geometry.constructions.apollonius_roots`,
+    polished by Newton), validated as the sampled candidates are; the first
+    valid one in :func:`_ranking`'s order wins.  A valid disk is an empty
+    disk tangent to three sides, a vertex of the polygon's Voronoi diagram:
+    the sampled search's candidates are among these, so it finds no disk
+    this does not (it may miss one that samples too sparse hide).  Returns
+    {polygon: (disk, touched sides)}; polygons without a valid disk are left out.
+    """
+    done: dict[int, tuple] = {}
+    dist = SideDistances(arr)
+    sizes = np.diff(offsets)
+    side_lo, side_hi = _side_boxes(arr)
+    starts = offsets[:-1][sizes > 0]
+    box_lo = np.full((len(sizes), 2), np.inf)
+    box_hi = np.full((len(sizes), 2), -np.inf)
+    box_lo[sizes > 0] = np.minimum.reduceat(side_lo, starts, axis=0)
+    box_hi[sizes > 0] = np.maximum.reduceat(side_hi, starts, axis=0)
+    for start in range(0, len(polys), TRIPLES_CHUNK):
+        part = slice(start, start + TRIPLES_CHUNK)
+        qs, al, pf = polys[part], allow[part], prefer[part]
+        tl_parts, tp_parts = [], []
+        for m in np.unique(sizes[qs]).tolist():
+            mine = np.flatnonzero(sizes[qs] == m)
+            t = _triples(m)
+            tl_parts.append(np.tile(t, (len(mine), 1)))
+            tp_parts.append(np.repeat(mine, len(t)))
+        tl, tp = np.concatenate(tl_parts), np.concatenate(tp_parts)
+        m = sizes[qs][tp]
+        keep = _balanced(tl, m, al[tp])
+        tl, tp, m = tl[keep], tp[keep], m[keep]
+        first = offsets[qs][tp]
+        rows = first[:, None] + tl
+        arc = arr.is_arc[rows]
+        a = np.where(arc[:, :, None], arr.centre[rows], arr.start[rows])
+        rad = np.stack((arr.radius[rows], np.zeros(rows.shape)), axis=2)
+        b = np.where(arc[:, :, None], rad, arr.normal[rows])
+        roots, real = apollonius_roots(arc, a, b)
+        # both roots of each triple, in the polygon's box (a valid disk lies inside
+        # the polygon), polished
+        cand, j = np.nonzero(real)
+        guess = roots[cand, j]
+        lo, hi = box_lo[qs[tp[cand]]], box_hi[qs[tp[cand]]]
+        pad = 1e-6 * (hi - lo).max(axis=1, keepdims=True)
+        inside = np.all((guess[:, :2] - guess[:, 2:] >= lo - pad), axis=1) & np.all(
+            guess[:, :2] + guess[:, 2:] <= hi + pad, axis=1
+        )
+        cand, guess = cand[inside], guess[inside]
+        disks, conv = apollonius_many(arc[cand], a[cand], b[cand], guess)
+        cand, disks = cand[conv], disks[conv]
+        # tangent within the three sides first (most are not), then every side
+        flat = rows[cand].ravel()
+        c3 = np.repeat(np.arange(len(cand)), 3)
+        t = _tangency_points(arr, flat, disks[c3, :2], disks[c3, 2])
+        within = _within_many(arr, flat, t).reshape(-1, 3).all(axis=1)
+        cand, disks = cand[within], disks[within]
+        if not len(cand):
+            continue
+        ok = _check_all(arr, dist, first[cand], m[cand], rows[cand], disks)
+        good = np.flatnonzero(ok)
+        if not len(good):
+            continue
+        c = cand[good]
+        rank, _ = _ranking(tl[c], tp[c], m[c], pf[tp[c]], disks[good, 2])
+        win = rank[np.concatenate(([True], tp[c][rank][1:] != tp[c][rank][:-1]))]
+        w, cw = good[win], c[win]
+        _, touched = _check_all(arr, dist, first[cw], m[cw], rows[cw], disks[w], touched=True)
+        for i, q in enumerate(qs[tp[cw]].tolist()):
+            done[q] = (tuple(disks[w[i]].tolist()), touched[i])
+    return done
+
+
+def _check_all(arr: SideArrays, dist, first, m, rows, disks, touched=False):
+    """:func:`_check_disks` of each disk against every side of its polygon (``m`` sides
+    from row ``first``)."""
+    at = np.concatenate(([0], np.cumsum(m)))
+    pc = np.repeat(np.arange(len(m)), m)
+    pr = np.arange(at[-1]) - np.repeat(at[:-1] - first, m)
+    return _check_disks(arr, dist, first, rows, disks, pc, pr, touched)
+
+
+_TRIPLES: dict[int, np.ndarray] = {}
+
+
+def _triples(m):
+    """(C(m, 3), 3) every triple i < j < k of m sides."""
+    t = _TRIPLES.get(m)
+    if t is None:
+        i, j, k = np.meshgrid(np.arange(m), np.arange(m), np.arange(m), indexing="ij")
+        sel = (i < j) & (j < k)
+        t = _TRIPLES[m] = np.stack((i[sel], j[sel], k[sel]), axis=1)
+    return t
 
 
 def _try_candidates(arr, dist, offsets, allow, found: _Found):
