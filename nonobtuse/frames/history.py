@@ -482,9 +482,7 @@ def _prefix(a: np.ndarray, n: int) -> np.ndarray:
 
 
 def _shift(side, offset):
-    from dataclasses import replace
-
-    return side if side.disk is None else replace(side, disk=side.disk + offset)
+    return side if side.disk is None else side._replace(disk=side.disk + offset)
 
 
 def steps(region, **kwargs) -> History:

@@ -14,7 +14,7 @@ stage 1 searches are built on; they cost O(m) numpy work for m sides.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import shapely
@@ -22,8 +22,7 @@ import shapely
 TWO_PI = 2.0 * math.pi
 
 
-@dataclass(frozen=True, slots=True)
-class Side:
+class Side(NamedTuple):
     """One side of an arc polygon.
 
     Attributes
@@ -33,6 +32,10 @@ class Side:
     start, end : the polygon's vertices at the two ends, in traversal order.
     sweep : for an arc, the clockwise angle from ``start`` to ``end`` around
         the disk centre, in (0, 2 pi]; a full circle has start == end.
+
+    A named tuple (immutable, compared and hashed by value): the packing of a
+    10^5-vertex polygon makes some three million of them, and a tuple is
+    built in under half a frozen dataclass's time, and pickled faster.
     """
 
     disk: int | None

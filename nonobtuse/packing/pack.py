@@ -1018,7 +1018,7 @@ def _renumbered(b: _Builder, out, disks, kinds, regions, extra, disks0, regions0
 
 
 def _packed(out):
-    """:func:`_in_halves`'s final regions as arrays (a Side pickles slowly: 8 us)."""
+    """:func:`_in_halves`'s final regions as arrays (a Side takes 6 us to pickle and load)."""
     sides = [s for region, _, _ in out for s in region]
     return (
         np.array([len(region) for region, _, _ in out], dtype=np.int64),
