@@ -528,13 +528,18 @@ class _Found:
 
 def _solve(arr: SideArrays, offsets, found: _Found):
     """Newton (:func:`.apollonius_many`) for every candidate; returns (disks, converged)."""
-    rows = offsets[found.poly][:, None] + found.triple
+    arc, a, b = _tangency_problems(arr, offsets[found.poly][:, None] + found.triple)
+    guess = np.column_stack((found.centre, found.radius))
+    return apollonius_many(arc, a, b, guess)
+
+
+def _tangency_problems(arr: SideArrays, rows):
+    """The sides ``rows`` (K, 3) as :func:`.apollonius_many` takes them: (is_circle, a, b)."""
     arc = arr.is_arc[rows]
     a = np.where(arc[:, :, None], arr.centre[rows], arr.start[rows])
     rad = np.stack((arr.radius[rows], np.zeros(rows.shape)), axis=2)
     b = np.where(arc[:, :, None], rad, arr.normal[rows])
-    guess = np.column_stack((found.centre, found.radius))
-    return apollonius_many(arc, a, b, guess)
+    return arc, a, b
 
 
 def _tangency_points(arr: SideArrays, rows, x, r):
@@ -694,10 +699,8 @@ def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer, *, man
         if not len(rest):
             return results
         if len(rest) < len(todo):
-            sizes = np.diff(offsets)[rest]
-            shift = offsets[rest] - np.cumsum(sizes) + sizes
-            arr = arr.take(np.repeat(shift, sizes) + np.arange(sizes.sum()))
-            offsets = np.concatenate(([0], np.cumsum(sizes)))
+            rows, offsets = _polygon_rows(offsets, rest)
+            arr = arr.take(rows)
             todo, allow, pref = rest, allow[rest], pref[rest]
     counts = _initial_counts(arr)
     lengths = arr.lengths()
@@ -722,17 +725,22 @@ def find_split_disks(arr: SideArrays, offsets, allow_consecutive, prefer, *, man
         if not left or attempt + 1 == MAX_REFINE:
             break
         # a polygon whose candidates all failed tries again with finer samples
-        rows, new_counts = [], []
+        new_counts = []
         for q in left:
             a, z = offsets[q], offsets[q + 1]
             mine = slice(cuts[q], cuts[q + 1])
-            rows.append(np.arange(a, z))
             new_counts.append(_refine(z - a, counts[a:z], local[mine], lab[mine] - a, lengths[a:z]))
-        rows_all = np.concatenate(rows)
+        rows_all, offsets = _polygon_rows(offsets, np.array(left, dtype=np.int64))
         arr, counts, lengths = arr.take(rows_all), np.concatenate(new_counts), lengths[rows_all]
-        offsets = np.concatenate(([0], np.cumsum([len(r) for r in rows])))
         todo, allow, pref = todo[left], allow[left], pref[left]
     return results
+
+
+def _polygon_rows(offsets, polys):
+    """The rows of polygons ``polys`` (in that order) and their offsets among those rows."""
+    sizes = np.diff(offsets)[polys]
+    shift = offsets[polys] - np.cumsum(sizes) + sizes
+    return np.repeat(shift, sizes) + np.arange(sizes.sum()), np.concatenate(([0], np.cumsum(sizes)))
 
 
 def _enumerated(arr: SideArrays, offsets, polys, allow, prefer):
@@ -773,10 +781,7 @@ def _enumerated(arr: SideArrays, offsets, polys, allow, prefer):
         tl, tp, m = tl[keep], tp[keep], m[keep]
         first = offsets[qs][tp]
         rows = first[:, None] + tl
-        arc = arr.is_arc[rows]
-        a = np.where(arc[:, :, None], arr.centre[rows], arr.start[rows])
-        rad = np.stack((arr.radius[rows], np.zeros(rows.shape)), axis=2)
-        b = np.where(arc[:, :, None], rad, arr.normal[rows])
+        arc, a, b = _tangency_problems(arr, rows)
         roots, real = apollonius_roots(arc, a, b)
         # both roots of each triple, in the polygon's box (a valid disk lies inside
         # the polygon), polished
@@ -853,11 +858,8 @@ def _try_candidates(arr, dist, offsets, allow, found: _Found):
         if len(trial):
             first = offsets[trial.poly]
             n = sizes[trial.poly]
-            at = np.concatenate(([0], np.cumsum(n)))
-            pc = np.repeat(np.arange(len(trial)), n)
-            pr = np.arange(at[-1]) - np.repeat(at[:-1] - first, n)
-            ok, touched = _check_disks(
-                arr, dist, first, first[:, None] + trial.triple, disks, pc, pr
+            ok, touched = _check_all(
+                arr, dist, first, n, first[:, None] + trial.triple, disks, touched=True
             )
             for i in np.nonzero(ok)[0].tolist():
                 q = int(trial.poly[i])
