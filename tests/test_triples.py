@@ -5,9 +5,10 @@ three of its sides in the region's way (apollonius_roots, two per triple at
 most), the first valid one in the sampled search's ranking.  Checked here:
 the closed form finds the disk of a triple whatever its sides are, and on
 the polygons that real packings ask about (straight sides, arcs, reflex
-arcs that sweep more than pi, three-sided and four-sided ones that a stage 2
-failure sends back), the enumerated disk is valid and ranks no worse than
-the one the sampled search finds.  Every packing made goes to the mesh
+arcs that sweep more than pi), also asked with a preferred side or with
+consecutive sides allowed (as for a region that stage 2 fails on), the
+enumerated disk is valid and ranks no worse than the one the sampled search
+finds.  Every packing made goes to the mesh
 verifier.
 """
 
@@ -107,10 +108,11 @@ def _rank(m, touch, allow, prefer):
     return min(keys)
 
 
+@pytest.mark.parametrize("mode", ["as asked", "prefer", "allow"])
 @pytest.mark.parametrize(
     "name", ["star", "spiral", "comb", "five_holes", "spikes", "holes_near_boundary"]
 )
-def test_enumerated_disks_are_valid_and_rank_first(name, monkeypatch):
+def test_enumerated_disks_are_valid_and_rank_first(name, mode, monkeypatch):
     region = {
         "star": lambda: shapes.star(3, 120),
         "spiral": shapes.spiral,
@@ -123,6 +125,12 @@ def test_enumerated_disks_are_valid_and_rank_first(name, monkeypatch):
     checked = 0
     for arr, offsets, allow, prefer in calls:
         sizes = np.diff(offsets)
+        # the shapes' packings ask neither for a preferred side nor for consecutive
+        # sides (a failed stage 2 does): asked here of the same polygons
+        if mode == "prefer":
+            prefer = [int(k) % max(int(m), 1) for k, m in enumerate(sizes)]
+        elif mode == "allow":
+            allow = [True] * len(sizes)
         small = np.flatnonzero(sizes <= sub.TRIPLES_MAX)
         if not len(small):
             continue
