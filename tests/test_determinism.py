@@ -43,10 +43,10 @@ CASES = {
 
 #: (triangles, digest of the combinatorics) per case
 PINS: dict[str, tuple[int, str]] = {
-    "holes-10-s0": (512, "ffab6301dd4bdcca"),
-    "simple-300-s0": (1950, "4a803368f638cd88"),
-    "simple-300-s1": (1863, "b6ac126bf6367017"),
-    "star-300-s2": (1673, "3d2cff99030f85ff"),
+    "holes-10-s0": (475, "cacaaa7e7fc42c80"),
+    "simple-300-s0": (1905, "51e4e02da0c23e11"),
+    "simple-300-s1": (1863, "98c310a0f8118b11"),
+    "star-300-s2": (1622, "76dc87cce4000807"),
 }
 
 

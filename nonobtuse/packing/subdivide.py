@@ -324,8 +324,15 @@ def _cores():
 
 
 def _initial_counts(arr: SideArrays):
-    """Few samples to start with (refinement adds more where sides come close)."""
-    arcs = np.ceil(arr.sweep / (math.pi / 4)).astype(int)
+    """Few samples to start with (refinement adds more where sides come close).
+
+    Three a side; an arc of more than three quarter turns, four.  (One
+    per eighth turn, as before, found disks no better: simple_polygon 10^4
+    ended with 56 560 triangles against 56 053, and the four pinned cases
+    0 to 8 % larger, while its 10^5 first level had 1.24 million even samples
+    instead of 0.79 million.)
+    """
+    arcs = np.ceil(arr.sweep / (math.pi / 2)).astype(int)
     return np.where(arr.is_arc, np.maximum(arcs, 3), 3)
 
 
