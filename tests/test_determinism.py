@@ -43,10 +43,10 @@ CASES = {
 
 #: (triangles, digest of the combinatorics) per case
 PINS: dict[str, tuple[int, str]] = {
-    "holes-10-s0": (475, "cacaaa7e7fc42c80"),
-    "simple-300-s0": (1905, "51e4e02da0c23e11"),
-    "simple-300-s1": (1863, "98c310a0f8118b11"),
-    "star-300-s2": (1622, "76dc87cce4000807"),
+    "holes-10-s0": (491, "8552fdaa8027c7b8"),
+    "simple-300-s0": (1841, "778ebf566a4a474a"),
+    "simple-300-s1": (1903, "bb78d16b02eceb31"),
+    "star-300-s2": (1639, "f6e916f3ec73c34d"),
 }
 
 

@@ -17,7 +17,8 @@ after simplify) and takes 18 % less CPU.
   fewer; a point on the boundary never moves, :func:`_boundary_pairs`).
 * Removals, as simplify's, of single points inside (two triangles) and on
   the boundary (one), of pairs inside (four), and of a point on the
-  boundary with one inside (three).
+  boundary with one inside (three); a pair's only where its joint polygon
+  has at most :data:`MAX_PAIR_REMOVAL` corners.
 
 A round takes the moves by what they save, removals before collapses, then
 in the order of their points, each unless an earlier one has replaced a
@@ -104,6 +105,12 @@ GOOD = 0.0
 HOPELESS = 0.8
 #: every angle of a new fan triangle has a sine of this much at least (no slivers)
 MIN_SINE = 1e-6
+#: pairs whose joint polygon has more corners than this are not solved for a removal
+#: (they may still collapse): on the mesh of simple_polygon(10^4) the removals' programme
+#: finds a triangulation for 0.2 % of the 506 000 such polygons of 9 to 12 corners,
+#: which a pass without them makes up for almost wholly (56 129 triangles against 56 066)
+#: in 11 % less time (6.3 s against 7.1)
+MAX_PAIR_REMOVAL = 8
 #: polygon sizes whose searches run together (less padding)
 BUCKETS = ((4, 6), (7, 8), (9, 10), (11, 10**9))
 
@@ -208,7 +215,7 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
         polygons.append((points[sel], np.full(sel.sum(), -1), path[sel], 1))
     pairs = [(u, v, c, 4, 2) for u, v, c in _pair_polygons(deg, link, dirty)]
     pairs += _boundary_pairs(deg, link, fans, dirty)
-    polygons += [(u, v, c, g) for u, v, c, g, _ in pairs]
+    polygons += [(u, v, c, g) for u, v, c, g, _ in pairs if c.shape[1] <= MAX_PAIR_REMOVAL]
     # one batch per size (few polygons are solved one by one, in Python)
     by_size: dict[int, list] = {}
     for u, v, corners, gain in polygons:
