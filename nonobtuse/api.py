@@ -7,6 +7,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from .collector import cycle_free
 from .mesh import Triangulation
 from .packing import pack
 from .triangulation import assemble
@@ -95,8 +96,11 @@ def _collector_relaxed():
 
 def _triangulate(reg, recorder, simplify, collapse):
     """:func:`triangulate` of one validated :class:`~nonobtuse.Region`."""
-    packing = pack(reg, recorder=recorder)
-    pts, tris, kinds, extra = assemble(packing, recorder=recorder)
+    # stages 1 and 2 make no reference cycles (the collector's passes over
+    # their millions of objects freed nothing): it stays off until they end
+    with cycle_free():
+        packing = pack(reg, recorder=recorder)
+        pts, tris, kinds, extra = assemble(packing, recorder=recorder)
     assembled = None
     if simplify:
         from .frames.events import MeshSimplified, StageStarted

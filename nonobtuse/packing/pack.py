@@ -7,7 +7,6 @@ subdivision (:mod:`.subdivide`), and returns a frozen :class:`Packing`.
 
 from __future__ import annotations
 
-import gc
 import heapq
 import math
 import os
@@ -16,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from ..collector import cycle_free
 from ..errors import ConstructionError
 from ..frames.events import DiskPlaced, RegionClosed, RegionCreated, StageStarted, detailed
 from ..geometry.constructions import point_on_segment
@@ -900,13 +900,8 @@ def _subdivide(b: _Builder, big, big_id):
     # The levels make millions of small objects (sides, pieces, rows) and no
     # reference cycles: the cyclic collector's full passes over all of them cost
     # a tenth of the time (simple_polygon 10^4) and free nothing.
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
+    with cycle_free():
         return _subdivide_levels(b, big, big_id)
-    finally:
-        if enabled:
-            gc.enable()
 
 
 #: a level's regions with this many sides in all or more are split in two halves
