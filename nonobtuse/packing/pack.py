@@ -11,6 +11,7 @@ import heapq
 import math
 import os
 from dataclasses import dataclass, field
+from itertools import repeat
 from typing import Any
 
 import numpy as np
@@ -203,6 +204,26 @@ class _Builder:
         if self.rec is not None:
             self.rec.emit(DiskPlaced(k, kind, self.disks[-1], tuple(touches), tuple(pieces)))
         return k
+
+    def add_disks(self, disks, kinds):
+        """:meth:`add_disk` of many disks at once (a child's, numbered after this one's)."""
+        if self.rec is not None:  # their events, one by one
+            for (x, y, r), kind in zip(disks, kinds, strict=True):
+                self.add_disk(x, y, r, kind)
+            return
+        disks = [(float(x), float(y), float(r)) for x, y, r in disks]
+        k = len(self.disks)
+        self.disks += disks
+        self.kinds += list(kinds)
+        size = len(self._buffer)
+        while size < len(self.disks):
+            size *= 2
+        if size > len(self._buffer):
+            grown = np.zeros((size, 3))
+            grown[:k] = self._buffer[:k]
+            self._buffer = grown
+        if disks:
+            self._buffer[k : len(self.disks)] = disks
 
     @property
     def disk_array(self):
@@ -994,20 +1015,18 @@ def _renumbered(b: _Builder, out, disks, kinds, regions, extra, disks0, regions0
     """A child's final regions (disks from ``disks0``, regions from ``regions0``) and
     its disks, numbered after this process's."""
     shift_d, shift_r = len(b.disks) - disks0, b.next_id - regions0
-    for (x, y, r), kind in zip(disks, kinds, strict=True):
-        b.add_disk(x, y, r, kind)
+    b.add_disks(disks, kinds)
     b.next_id += regions
     b.extra_splits += extra
     counts, rids, packed_dones, disk, edge, start, end, sweep = out
     dones = _unpacked_dones(*packed_dones)
-    disk = np.where(disk >= disks0, disk + shift_d, disk).tolist()
+    which = np.where(disk >= disks0, disk + shift_d, disk).astype(object)
+    which[disk < 0] = None
     rids = np.where(rids >= regions0, rids + shift_r, rids).tolist()
-    sides = [
-        Side(None if d < 0 else d, e, (p, q), (u, v), w)
-        for d, e, p, q, u, v, w in zip(
-            disk, edge.tolist(), *start.T.tolist(), *end.T.tolist(), sweep.tolist(), strict=True
-        )
-    ]
+    # (tuple.__new__ straight from the columns: a sixth less than calling Side)
+    starts, ends = (zip(*a.T.tolist(), strict=True) for a in (start, end))
+    columns = (which.tolist(), edge.tolist(), starts, ends)
+    sides = list(map(tuple.__new__, repeat(Side), zip(*columns, sweep.tolist(), strict=True)))
     at = np.concatenate(([0], np.cumsum(counts))).tolist()
     return [(tuple(sides[at[i] : at[i + 1]]), rids[i], dones[i]) for i in range(len(counts))]
 
