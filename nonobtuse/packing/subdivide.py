@@ -40,6 +40,7 @@ of O(log m) levels that each sample and triangulate every side again.
 from __future__ import annotations
 
 import math
+from itertools import chain
 
 import numpy as np
 import shapely
@@ -1066,18 +1067,30 @@ def split_polygon_many(sides, arr: SideArrays, placed, first=0):
     point along the boundary.
     """
     m = len(sides)
+    # the polygon's rows as Python floats (numpy scalars are slow one by one;
+    # the arithmetic, :func:`tangency_point`'s, is the same on either)
+    rows_of = slice(first, first + m)
+    is_arc = arr.is_arc[rows_of].tolist()
+    centre = [tuple(c) for c in arr.centre[rows_of].tolist()]
+    radius, normal = arr.radius[rows_of].tolist(), arr.normal[rows_of].tolist()
+    start, end = arr.start[rows_of].tolist(), arr.end[rows_of].tolist()
     # every tangency point: (side, position along it, disk, point)
     events = []
     for p, (_, disk, touch) in enumerate(placed):
-        x, r = (disk[0], disk[1]), disk[2]
+        x0, x1 = disk[0], disk[1]
         for j in touch:
             j = int(j)
-            t = tangency_point(arr, first + j, x, r)
-            if arr.is_arc[first + j]:
-                at = cw_angle(tuple(arr.centre[first + j]), sides[j].start, t)
+            if is_arc[j]:
+                o0, o1 = centre[j]
+                d = math.hypot(x0 - o0, x1 - o1)
+                rho = radius[j]
+                t = (o0 + rho * (x0 - o0) / d, o1 + rho * (x1 - o1) / d)
+                at = cw_angle(centre[j], sides[j].start, t)
             else:
-                a, b = arr.start[first + j], arr.end[first + j]
-                at = float((t[0] - a[0]) * (b[0] - a[0]) + (t[1] - a[1]) * (b[1] - a[1]))
+                (u0, u1), (a0, a1), (b0, b1) = normal[j], start[j], end[j]
+                s = (x0 - a0) * u0 + (x1 - a1) * u1
+                t = (x0 - s * u0, x1 - s * u1)
+                at = float((t[0] - a0) * (b0 - a0) + (t[1] - a1) * (b1 - a1))
             events.append((j, at, p, t))
     events.sort(key=lambda e: (e[0], e[1]))
     n = len(events)
@@ -1108,14 +1121,14 @@ def split_polygon_many(sides, arr: SideArrays, placed, first=0):
             f = (e + 1) % n
             j, _, _, t = events[e]
             k, _, p, u = events[f]
-            centre_j = tuple(arr.centre[first + j]) if arr.is_arc[first + j] else None
+            centre_j = centre[j] if is_arc[j] else None
             tail = split_side(sides[j], t, centre_j)[1]
             if j == k and f != 0:
                 # two tangency points on one side: the piece of it between them
                 body.append(split_side(tail, u, centre_j)[0])
                 rows.append(-1)
             else:
-                centre_k = tuple(arr.centre[first + k]) if arr.is_arc[first + k] else None
+                centre_k = centre[k] if is_arc[k] else None
                 body.append(tail)
                 between = range(j + 1, k) if j < k else [*range(j + 1, m), *range(k)]
                 body += [sides[i] for i in between]
@@ -1142,15 +1155,13 @@ def piece_rows_many(kept, first, new):
     follow from row ``new`` on, piece after piece in order.  Returns one array
     of rows per piece.
     """
-    out = []
-    for rows in kept:
-        r = np.array(rows, dtype=np.int64)
-        fresh = r < 0
-        r[~fresh] += first
-        r[fresh] = new + np.arange(np.count_nonzero(fresh))
-        new += int(np.count_nonzero(fresh))
-        out.append(r)
-    return out
+    sizes = [len(rows) for rows in kept]
+    r = np.fromiter(chain.from_iterable(kept), np.int64, sum(sizes))
+    fresh = r < 0
+    r[~fresh] += first
+    # the new sides numbered in order, piece after piece
+    r[fresh] = new + np.arange(np.count_nonzero(fresh))
+    return np.split(r, np.cumsum(sizes[:-1])) if kept else []
 
 
 def piece_rows(pieces, first, m, touch, new):
