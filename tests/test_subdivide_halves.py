@@ -113,7 +113,7 @@ def test_a_child_that_dies_is_redone_after_the_first_half(halves_early, monkeypa
     same_packing(packmod.pack(region), expected)
 
 
-def test_the_halves_are_cut_at_the_middle_of_the_sides(halves_early, monkeypatch):
+def test_the_halves_are_cut_at_the_second_share_of_the_sides(halves_early, monkeypatch):
     runs = []
     real = packmod._to_the_end
 
@@ -128,7 +128,10 @@ def test_the_halves_are_cut_at_the_middle_of_the_sides(halves_early, monkeypatch
     assert len(runs) == 2 and all(runs)
     first, second = sum(runs[0]), sum(runs[1])
     assert first + second >= 60
-    assert abs(first - second) <= max(runs[0] + runs[1])
+    # the second half (the child's) has SECOND_SHARE of the sides, to within a region
+    share = packmod.SECOND_SHARE * (first + second)
+    assert abs(second - share) <= max(runs[0] + runs[1])
+    assert second < first
 
 
 def test_below_the_threshold_no_level_is_halved(monkeypatch):

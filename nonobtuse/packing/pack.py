@@ -11,7 +11,7 @@ import heapq
 import math
 import os
 from dataclasses import dataclass, field
-from itertools import repeat
+from itertools import chain, repeat
 from typing import Any
 
 import numpy as np
@@ -931,6 +931,13 @@ def _subdivide(b: _Builder, big, big_id):
 HALVES_MIN_SIDES = 20_000
 
 
+#: the second half's share of a halved level's sides: a little less than half, for
+#: the child that subdivides it then packs its regions into arrays and pickles them
+#: (1.5 s at simple 10^5, where the halves take some 14.5 s each), while this
+#: process waits
+SECOND_SHARE = 0.47
+
+
 class _Guard:
     """The subdivision's bound on splits (against a loop that would not end)."""
 
@@ -966,17 +973,19 @@ def _to_the_end(b: _Builder, queue, table, guard, halve=False):
 def _in_halves(b: _Builder, queue, table, guard):
     """The final regions of ``queue``'s, subdivided in two halves, the first then the second.
 
-    The halves are the queue's regions before and after the middle of its
-    sides; each is subdivided to the end on its own (a region's disks are
-    those it gets alone), so the second can run in a forked child beside
-    the first (:func:`nonobtuse.forked.beside`, not with a recorder: the
-    events are this process's), its disks and regions numbered from where
-    the first half's end.  The same packing either way.
+    The halves are the queue's regions before and after a cut of its
+    sides (the second with :data:`SECOND_SHARE` of them); each is subdivided
+    to the end on its own (a region's disks are those it gets alone), so the
+    second can run in a forked child beside the first
+    (:func:`nonobtuse.forked.beside`, not with a recorder: the events are
+    this process's), its disks and regions numbered from where the first
+    half's end.  The same packing either way.
     """
     from .. import forked
 
     sizes = np.cumsum([len(sides) for sides, _, _ in queue])
-    cut = min(max(int(np.searchsorted(sizes, sizes[-1] / 2)) + 1, 1), len(queue) - 1)
+    cut = np.searchsorted(sizes, sizes[-1] * (1 - SECOND_SHARE))
+    cut = min(max(int(cut) + 1, 1), len(queue) - 1)
     first, second = queue[:cut], queue[cut:]
     disks0, regions0 = len(b.disks), b.next_id
     # each half may split as often as the whole still could
@@ -1033,16 +1042,20 @@ def _renumbered(b: _Builder, out, disks, kinds, regions, extra, disks0, regions0
 
 def _packed(out):
     """:func:`_in_halves`'s final regions as arrays (a Side takes 6 us to pickle and load)."""
-    sides = [s for region, _, _ in out for s in region]
+    sides = list(chain.from_iterable(region for region, _, _ in out))
+    n = len(sides)
+    # the sides' fields as columns (zip), read by np.fromiter: np.array of a list
+    # of pairs takes several times longer
+    disk, edge, start, end, sweep = zip(*sides, strict=True) if n else ((),) * 5
     return (
         np.array([len(region) for region, _, _ in out], dtype=np.int64),
         np.array([rid for _, rid, _ in out], dtype=np.int64),
         _packed_dones([done for _, _, done in out]),
-        np.array([-1 if s.disk is None else s.disk for s in sides], dtype=np.int64),
-        np.array([s.edge for s in sides], dtype=np.int64),
-        np.array([s.start for s in sides], dtype=np.float64).reshape(-1, 2),
-        np.array([s.end for s in sides], dtype=np.float64).reshape(-1, 2),
-        np.array([s.sweep for s in sides], dtype=np.float64),
+        np.fromiter((-1 if d is None else d for d in disk), np.int64, n),
+        np.fromiter(edge, np.int64, n),
+        np.fromiter(chain.from_iterable(start), np.float64, 2 * n).reshape(-1, 2),
+        np.fromiter(chain.from_iterable(end), np.float64, 2 * n).reshape(-1, 2),
+        np.fromiter(sweep, np.float64, n),
     )
 
 
