@@ -85,7 +85,7 @@ THREAD_MIN_COST = 4000
 #: ... counting this many samples' worth of fixed cost per qhull call
 THREAD_CALL_COST = 40
 #: a polygon with this many samples or more is triangulated in two halves at once
-#: (:func:`_delaunay_halves`; a 10^5-vertex polygon's first round has 1.3 million)
+#: (:func:`_delaunay_halves`; simple_polygon(10^5)'s first round has 0.87 million)
 HALVES_MIN_SAMPLES = 200_000
 #: polygons of at most this many sides get the best of every triple of sides' disks
 #: (:func:`_enumerated`) instead of the sampled Voronoi vertices' (a 5-sided one has 10
