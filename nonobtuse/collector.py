@@ -6,7 +6,8 @@ nothing (none did on ``simple_polygon(10^5)``), and the objects made while it
 was off land in its youngest generation, which the next pass then walks in
 full.  On that polygon the passes cost 2.1 s of the 70 s of the parent
 process, two thirds of them the two passes that first met the subdivision's
-objects; with :func:`cycle_free` around packing and assembly, 0.7 s.
+objects; with :func:`cycle_free` around packing and assembly, one pass at
+the end, of a few milliseconds.
 """
 
 from __future__ import annotations

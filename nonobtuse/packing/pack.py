@@ -198,8 +198,7 @@ class _Builder:
         self.disks.append((float(x), float(y), float(r)))
         self.kinds.append(kind)
         k = len(self.disks) - 1
-        if k >= len(self._buffer):
-            self._buffer = np.vstack((self._buffer, np.zeros_like(self._buffer)))
+        self._reserve(k + 1)
         self._buffer[k] = self.disks[-1]
         if self.rec is not None:
             self.rec.emit(DiskPlaced(k, kind, self.disks[-1], tuple(touches), tuple(pieces)))
@@ -215,15 +214,19 @@ class _Builder:
         k = len(self.disks)
         self.disks += disks
         self.kinds += list(kinds)
+        self._reserve(len(self.disks))
+        if disks:
+            self._buffer[k : len(self.disks)] = disks
+
+    def _reserve(self, count):
+        """Room for ``count`` disks in the buffer (doubled as often as needed)."""
         size = len(self._buffer)
-        while size < len(self.disks):
+        while size < count:
             size *= 2
         if size > len(self._buffer):
             grown = np.zeros((size, 3))
-            grown[:k] = self._buffer[:k]
+            grown[: len(self._buffer)] = self._buffer
             self._buffer = grown
-        if disks:
-            self._buffer[k : len(self.disks)] = disks
 
     @property
     def disk_array(self):

@@ -327,11 +327,11 @@ def _cores():
 def _initial_counts(arr: SideArrays):
     """Few samples to start with (refinement adds more where sides come close).
 
-    Three a side; an arc of more than three quarter turns, four.  (One
-    per eighth turn, as before, found disks no better: simple_polygon 10^4
-    ended with 56 560 triangles against 56 053, and the four pinned cases
-    0 to 8 % larger, while its 10^5 first level had 1.24 million even samples
-    instead of 0.79 million.)
+    Three a side; an arc of more than three quarter turns, four.  (One a
+    side per eighth turn, which this replaced, found no better disks:
+    simple_polygon 10^4 ended with 56 560 triangles against 56 053, the four
+    pinned cases 0 to 8 % larger, and its 10^5 first level had 1.24 million
+    even samples instead of 0.79 million.)
     """
     arcs = np.ceil(arr.sweep / (math.pi / 2)).astype(int)
     return np.where(arr.is_arc, np.maximum(arcs, 3), 3)
@@ -385,6 +385,19 @@ def tangency_point(arr: SideArrays, j, x, r):
     u = arr.normal[j]
     s = (x[0] - arr.start[j][0]) * u[0] + (x[1] - arr.start[j][1]) * u[1]
     return (x[0] - s * u[0], x[1] - s * u[1])
+
+
+def _touch_on_arc(x0, x1, o, rho):
+    """:func:`tangency_point` on an arc of centre ``o`` and radius ``rho``, on Python floats
+    (the same operations in the same order: the same doubles; numpy scalars are slow)."""
+    d = math.hypot(x0 - o[0], x1 - o[1])
+    return (o[0] + rho * (x0 - o[0]) / d, o[1] + rho * (x1 - o[1]) / d)
+
+
+def _touch_on_line(x0, x1, u, a):
+    """:func:`tangency_point` on a line through ``a`` with unit normal ``u``, on Python floats."""
+    s = (x0 - a[0]) * u[0] + (x1 - a[1]) * u[1]
+    return (x0 - s * u[0], x1 - s * u[1])
 
 
 def _within(arr: SideArrays, j, t):
@@ -1025,16 +1038,13 @@ def split_polygon(sides, arr: SideArrays, disk_index, disk, touch, first=0):
         # (``item``: numpy scalars are slow)
         row = first + j
         if arr.is_arc.item(row):
-            o0, o1 = arr.centre.item(row, 0), arr.centre.item(row, 1)
-            d = math.hypot(x0 - o0, x1 - o1)
-            rho = arr.radius.item(row)
-            points.append((o0 + rho * (x0 - o0) / d, o1 + rho * (x1 - o1) / d))
-            centres.append((o0, o1))
+            o = (arr.centre.item(row, 0), arr.centre.item(row, 1))
+            points.append(_touch_on_arc(x0, x1, o, arr.radius.item(row)))
+            centres.append(o)
         else:
-            u0, u1 = arr.normal.item(row, 0), arr.normal.item(row, 1)
-            sx, sy = arr.start.item(row, 0), arr.start.item(row, 1)
-            s = (x0 - sx) * u0 + (x1 - sy) * u1
-            points.append((x0 - s * u0, x1 - s * u1))
+            u = (arr.normal.item(row, 0), arr.normal.item(row, 1))
+            a = (arr.start.item(row, 0), arr.start.item(row, 1))
+            points.append(_touch_on_line(x0, x1, u, a))
             centres.append(None)
     halves = [split_side(sides[j], points[q], centres[q]) for q, j in enumerate(touch)]
     # cw_angle(x, tb, ta) is the difference of the two points' directions from x
@@ -1067,8 +1077,7 @@ def split_polygon_many(sides, arr: SideArrays, placed, first=0):
     point along the boundary.
     """
     m = len(sides)
-    # the polygon's rows as Python floats (numpy scalars are slow one by one;
-    # the arithmetic, :func:`tangency_point`'s, is the same on either)
+    # the polygon's rows as Python floats, read once
     rows_of = slice(first, first + m)
     is_arc = arr.is_arc[rows_of].tolist()
     centre = [tuple(c) for c in arr.centre[rows_of].tolist()]
@@ -1081,15 +1090,11 @@ def split_polygon_many(sides, arr: SideArrays, placed, first=0):
         for j in touch:
             j = int(j)
             if is_arc[j]:
-                o0, o1 = centre[j]
-                d = math.hypot(x0 - o0, x1 - o1)
-                rho = radius[j]
-                t = (o0 + rho * (x0 - o0) / d, o1 + rho * (x1 - o1) / d)
+                t = _touch_on_arc(x0, x1, centre[j], radius[j])
                 at = cw_angle(centre[j], sides[j].start, t)
             else:
-                (u0, u1), (a0, a1), (b0, b1) = normal[j], start[j], end[j]
-                s = (x0 - a0) * u0 + (x1 - a1) * u1
-                t = (x0 - s * u0, x1 - s * u1)
+                (a0, a1), (b0, b1) = start[j], end[j]
+                t = _touch_on_line(x0, x1, normal[j], start[j])
                 at = float((t[0] - a0) * (b0 - a0) + (t[1] - a1) * (b1 - a1))
             events.append((j, at, p, t))
     events.sort(key=lambda e: (e[0], e[1]))
