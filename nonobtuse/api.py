@@ -8,7 +8,7 @@ from contextlib import contextmanager
 import numpy as np
 
 from .collector import cycle_free
-from .mesh import Triangulation
+from .mesh import Assembled, Triangulation
 from .packing import pack
 from .triangulation import assemble
 
@@ -96,35 +96,46 @@ def _collector_relaxed():
 
 def _triangulate(reg, recorder, simplify, collapse):
     """:func:`triangulate` of one validated :class:`~nonobtuse.Region`."""
+    from .frames.events import StageStarted, detailed
+    from .triangulation import halves
+
     # stages 1 and 2 make no reference cycles (the collector's passes over
     # their millions of objects freed nothing): it stays off until they end
     with cycle_free():
         packing = pack(reg, recorder=recorder)
-        pts, tris, kinds, extra = assemble(packing, recorder=recorder)
+        # a big packing is assembled and collapsed in halves, one per core; a
+        # recorder of every event gets the whole assembly's too (the same mesh)
+        cut = halves.cut_regions(packing) if simplify and collapse else None
+        split = cut is not None
+        whole = not split or detailed(recorder) is not None
+        if whole:
+            pts, tris, kinds, extra = assemble(packing, recorder=recorder)
+        elif recorder is not None:
+            recorder.emit(StageStarted("triangulation"))
     assembled = None
     if simplify:
-        from .frames.events import MeshSimplified, StageStarted
+        from .frames.events import MeshSimplified
         from .triangulation.simplify import simplify as remove_steiner_points
 
-        assembled = (pts, tris, kinds)
+        assembled = (pts, tris, kinds) if whole else Assembled(packing)
         if recorder is not None:
             recorder.emit(StageStarted("simplification"))
-        protected = np.zeros(len(pts), bool)
-        protected[: reg.n_vertices + len(reg.points)] = True
-        if collapse:
+        n_given = reg.n_vertices + len(reg.points)
+        if split:
+            pts, tris, kinds, extra, before = halves.assemble_and_collapse_in_halves(
+                packing, n_given, cut
+            )
+        else:
+            before = (len(pts), len(tris))
+            protected = np.zeros(len(pts), bool)
+            protected[:n_given] = True
             # collapse's rounds include every removal simplify makes: run on
             # the assembled mesh it ends smaller and sooner than after simplify
-            # (CG:SHOP median 6.75 against 7.30 triangles per vertex, 18 % less
-            # CPU); a big mesh in two halves, one per core
-            from .triangulation.halves import collapse_in_halves
-
-            pts, tris, kinds = collapse_in_halves(pts, tris, kinds, protected)
-        else:
-            pts, tris, kinds = remove_steiner_points(pts, tris, kinds, protected)
+            # (CG:SHOP median 6.75 against 7.30 triangles per vertex, 18 % less CPU)
+            simplified = halves.collapse_in_halves if collapse else remove_steiner_points
+            pts, tris, kinds = simplified(pts, tris, kinds, protected)
         if recorder is not None:
-            recorder.emit(
-                MeshSimplified(len(assembled[0]) - len(pts), len(assembled[1]) - len(tris))
-            )
+            recorder.emit(MeshSimplified(before[0] - len(pts), before[1] - len(tris)))
     return Triangulation(pts, tris, kinds, packing, reg, extra, assembled=assembled)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,6 +21,38 @@ def triangle_angles(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
         dot = u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1]
         out[:, k] = np.arctan2(cross, dot)
     return out
+
+
+class Assembled(Sequence):
+    """(points, triangles, kinds) as stage 2 assembles a packing, made when first read.
+
+    A big packing is assembled in two halves, each collapsed on its own
+    (:func:`.triangulation.halves.assemble_and_collapse_in_halves`), so the
+    whole assembled mesh is never made; this makes it when asked, the very
+    arrays :func:`.triangulation.assemble.assemble` gives (a few seconds and
+    some hundred MB at 10^5 vertices), and keeps them.
+    """
+
+    def __init__(self, packing):
+        self._packing = packing
+        self._mesh: tuple | None = None
+
+    def _made(self) -> tuple:
+        if self._mesh is None:
+            from .triangulation.assemble import assemble
+
+            self._mesh = tuple(assemble(self._packing)[:3])
+        return self._mesh
+
+    def __getitem__(self, i):
+        return self._made()[i]
+
+    def __len__(self) -> int:
+        return 3
+
+    def __repr__(self) -> str:
+        state = "made" if self._mesh is not None else "not made yet"
+        return f"Assembled(points, triangles, kinds: {state})"
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,8 +80,9 @@ class Triangulation:
     #: for a merged MultiPolygon result: (first point, first triangle) of each component
     parts: tuple[tuple[int, int], ...] = ()
     #: (points, triangles, kinds) as stage 2 assembled them, before Steiner points
-    #: were removed (None when ``triangulate(simplify=False)``)
-    assembled: tuple | None = None
+    #: were removed (None when ``triangulate(simplify=False)``; an :class:`Assembled`,
+    #: computed when first read, for a mesh assembled in halves)
+    assembled: Sequence[Any] | None = None
 
     def __post_init__(self):
         for name in ("points", "triangles", "kinds", "centring_disks"):

@@ -102,7 +102,7 @@ def test_assembly_is_the_same_without_batches(packing, monkeypatch):
     want = assemble(packing)
     cert = nonobtuse.verify(packing.region, want[0], want[1])
     assert cert.valid, cert
-    monkeypatch.setattr(assemble_module, "_small_regions_many", lambda p: {})
+    monkeypatch.setattr(assemble_module, "_small_regions_many", lambda p, which=None: {})
     old = assemble(packing)
     assert want[0].tobytes() == old[0].tobytes()
     assert want[1].tobytes() == old[1].tobytes()

@@ -217,7 +217,7 @@ def _region_triangulator(packing):
     return triangulate
 
 
-def _small_regions_many(packing):
+def _small_regions_many(packing, which=None):
     """Stage 2's results for the corner and three-sided regions, in numpy batches.
 
     Returns a dict region index -> ``(triangles, construction, ())``, the
@@ -229,11 +229,13 @@ def _small_regions_many(packing):
     :data:`.four_sided.BATCH_MIN` (a batch costs some tens of numpy calls), the
     regions stage 1 triangulated already, the four-sided ones and those a
     batch leaves undecided are not in the dict: the scalar code takes them.
+    ``which``: the indices of the regions to look at, ascending (all if None).
     """
     done = packing.constructions
     regions = packing.regions
     groups: dict[tuple, list] = {}
-    for q, region in enumerate(regions):
+    for q in range(len(regions)) if which is None else which:
+        region = regions[q]
         sides = region.sides
         corner = region.holds_vertex
         if q in done or not (corner or len(sides) == 3):
@@ -271,7 +273,7 @@ def _small_regions_many(packing):
     return out
 
 
-def assemble(packing, *, recorder=None):
+def assemble(packing, *, recorder=None, regions=None):
     """Triangulate every region; returns (points, triangles, kinds, extra disks).
 
     Points are numbered in the order they are first met: P's vertices in ring
@@ -284,7 +286,19 @@ def assemble(packing, *, recorder=None):
     The regions stage 1 did not triangulate, corner and three-sided ones, go
     through numpy batches first (:func:`_small_regions_many`, the scalar
     results bit for bit); the rest through the scalar constructions.
+
+    ``regions``, optional: the indices of the regions to triangulate, ascending
+    (the others are left out, and the numbering is first met among theirs;
+    P's vertices and the point holes are always the first points).  Not with
+    a recorder.
     """
+    return assembled_with_owners(packing, recorder, regions)[:4]
+
+
+def assembled_with_owners(packing, recorder=None, regions=None):
+    """:func:`assemble`'s four results, and the region of each extra disk (ascending)."""
+    if regions is not None and recorder is not None:
+        raise ValueError("assemble: the events are those of every region (no regions= with them)")
     if recorder is not None:
         recorder.emit(StageStarted("triangulation"))
     rec = detailed(recorder) is not None
@@ -295,14 +309,16 @@ def assemble(packing, *, recorder=None):
         )
     )
     corners = _CornerRows(given)
-    made = []  # (number of triangles, construction, extra disks) of each region
+    made = []  # (number of triangles, construction, extra disks, index) of each region
     results = []  # the regions' results themselves, for the events only
     cases = []
     failure = None
     triangulate = _region_triangulator(packing)
-    batched = _small_regions_many(packing)
+    which = range(len(packing.regions)) if regions is None else [int(q) for q in regions]
+    batched = _small_regions_many(packing, which)
     try:
-        for q, region in enumerate(packing.regions):
+        for q in which:
+            region = packing.regions[q]
             if rec:
                 cases.append(classify(packing, region))
             done = packing.constructions.get(q)
@@ -317,7 +333,7 @@ def assemble(packing, *, recorder=None):
             # a scalar result's corners are copied now, so that its tuples go
             # with it (all of them at once: some 14 MB at 10^4 vertices)
             corners.add(res[0])
-            made.append((len(res[0]), res[1], res[2]))
+            made.append((len(res[0]), res[1], res[2], q))
             if rec:
                 results.append(res)
     except Exception as exc:
@@ -326,13 +342,14 @@ def assemble(packing, *, recorder=None):
         failure = exc
     # the objects made for the scalar constructions are not needed for the merge
     del triangulate
-    counts = [count for count, _, _ in made]
+    counts = [count for count, _, _, _ in made]
     every = corners.rows()
     first, ids = first_seen(every)
     points = every[first]
     triangles = ids[len(given) :].reshape(-1, 3)
-    kinds = np.repeat(np.array([name for _, name, _ in made], dtype=object), counts)
-    extra = [d for _, _, disks in made for d in disks]
+    kinds = np.repeat(np.array([name for _, name, _, _ in made], dtype=object), counts)
+    extra = [d for _, _, disks, _ in made for d in disks]
+    owners = [q for _, _, disks, q in made for _ in disks]
     if rec:
         # region q's new points are those first met among its corners
         offsets = len(given) + 3 * np.concatenate(([0], np.cumsum(counts, dtype=np.int64)))
@@ -349,6 +366,7 @@ def assemble(packing, *, recorder=None):
         triangles,
         kinds,
         np.array(extra, dtype=np.float64).reshape(-1, 3),
+        np.array(owners, dtype=np.int64),
     )
 
 

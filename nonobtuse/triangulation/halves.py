@@ -29,9 +29,13 @@ the tests' shapes.
 
 from __future__ import annotations
 
+from itertools import chain
+from operator import attrgetter
+
 import numpy as np
 
 from .. import forked
+from ..collector import cycle_free
 from . import collapse as col
 
 #: meshes with fewer triangles than this are collapsed whole: stage 2's mesh of a
@@ -58,6 +62,179 @@ def collapse_in_halves(points, triangles, kinds, protected):
     merged_pts, merged_tris, merged_labels, merged_fixed, seam_at = _join(pts, fixed, seam, done)
     free = seam_at & ~merged_fixed
     return _seam_rounds(merged_pts, merged_tris, merged_labels, merged_fixed, free)
+
+
+#: stage 2's triangles per region, estimated before it runs (on simple_polygon 10^5:
+#: 3.03 a corner region, 4.47 a three-sided one, 9.97 a four-sided one)
+CORNER_TRIANGLES, THREE_SIDED_TRIANGLES, FOUR_SIDED_TRIANGLES = 3.0, 4.5, 10.0
+
+
+def cut_regions(packing):
+    """The halves of :func:`assemble_and_collapse_in_halves` for ``packing``: (half of
+    each region, seam points), or None when its mesh will be too small to cut
+    (fewer than :data:`SPLIT_MIN` triangles, estimated)."""
+    table = _RegionTable(packing)
+    triangles = _region_triangles(table)
+    if triangles.sum() < max(SPLIT_MIN, 4):
+        return None
+    half = _region_halves(packing, table, triangles)
+    return half, _seam_points(packing, table, half)
+
+
+def assemble_and_collapse_in_halves(packing, n_given, cut=None):
+    """Stage 2 and :func:`~.collapse.collapse` of a big packing, two halves at a time.
+
+    The regions are cut in two halves of about equal triangle counts, by
+    where their first vertex lies along the longer side of P's box
+    (:func:`_region_halves`); each half is assembled
+    (:func:`.assemble.assemble` of its regions alone) and collapsed on its own,
+    the first in a forked child, and the joined mesh's rounds start from the
+    seam as :func:`collapse_in_halves`' do.  The points the halves share are
+    the first ``n_given`` (P's vertices and the point holes: assembly numbers
+    them first, and they are protected) and some of the centres and tangency
+    points of the disks with regions in both halves: every radius borders two
+    augmented regions, and stage 2 puts no point on a radius
+    (:func:`_seam_points`).  Those are protected in the halves and matched by
+    their coordinates in the join, which are the same doubles in both (the
+    packing's).
+
+    So the assembly, 3.3 s at simple_polygon(10^5), runs in the halves too,
+    and the parent never holds the whole assembled mesh.  Returns (points,
+    triangles, kinds, extra disks) as :func:`.assemble.assemble` then
+    :func:`~.collapse.collapse` would, the extra disks in region order, and
+    the assembled mesh's numbers of points and triangles; the same whether
+    the child runs or not.  ``cut``: :func:`cut_regions`' answer (made here
+    when None; cut even when small).
+    """
+    if cut is None:
+        table = _RegionTable(packing)
+        half = _region_halves(packing, table, _region_triangles(table))
+        cut = half, _seam_points(packing, table, half)
+    half, seam = cut
+    parts = forked.beside(
+        lambda: _solve_regions(packing, np.flatnonzero(half == 0), seam, n_given),
+        lambda: _solve_regions(packing, np.flatnonzero(half == 1), seam, n_given),
+    )[:2]
+    pts, tris, labels, fixed, dirty, shared = _join_regions(parts, n_given)
+    owners = np.concatenate([p[5] for p in parts])
+    extra = np.concatenate([p[4] for p in parts])[np.argsort(owners, kind="stable")]
+    sizes = (sum(p[6][0] for p in parts) - shared, sum(p[6][1] for p in parts))
+    return (*_seam_rounds(pts, tris, labels, fixed, dirty), extra, sizes)
+
+
+class _RegionTable:
+    """The packing's regions' sides in one list, with their counts and disks as arrays."""
+
+    def __init__(self, packing):
+        regions = packing.regions
+        of = list(map(attrgetter("sides"), regions))
+        self.sizes = np.fromiter(map(len, of), np.int64, len(regions))
+        self.sides = list(chain.from_iterable(of))
+        # (a generator over the sides is the quickest numpy read of a field that may be None)
+        self.disk = np.fromiter(
+            (-1 if s[0] is None else s[0] for s in self.sides), np.int64, len(self.sides)
+        )
+        self.corner = np.fromiter(map(attrgetter("vertex"), regions), np.int64, len(regions)) >= 0
+        self.first = np.cumsum(self.sizes) - self.sizes
+
+
+def _region_triangles(table):
+    """(R,) stage 2's triangles in each region, estimated from its kind."""
+    out = np.where(table.sizes == 3, THREE_SIDED_TRIANGLES, FOUR_SIDED_TRIANGLES)
+    out[table.corner] = CORNER_TRIANGLES
+    return out
+
+
+def _region_halves(packing, table, triangles):
+    """0 or 1 for each region: where its first vertex is along the longer side of P's box,
+    cut where the regions' estimated ``triangles`` are half done."""
+    verts = np.asarray(packing.vertices, dtype=np.float64)
+    axis = int(np.ptp(verts[:, 1]) > np.ptp(verts[:, 0]))
+    sides = table.sides
+    key = np.fromiter((sides[j][2][axis] for j in table.first.tolist()), np.float64)
+    order = np.argsort(key, kind="stable")
+    done = np.cumsum(triangles[order])
+    cut = int(np.searchsorted(done, 0.5 * done[-1]))
+    half = np.zeros(len(key), np.int8)
+    half[order[cut:]] = 1
+    return half
+
+
+def _seam_points(packing, table, half):
+    """(S, 2) points that regions of both halves may have: the centres of the disks
+    with arcs in both, and the ends of those arcs.
+
+    The radius from a disk's centre to a tangency point borders the two
+    augmented regions that meet there, and both have an arc of that disk
+    ending there; a point of P's boundary that two regions share is a
+    tangency point too.  (An arc's ends may be in one half only: protected
+    all the same, they are free again in the seam's rounds.)
+    """
+    disk = table.disk
+    on = np.flatnonzero(disk >= 0)
+    seen = np.zeros((len(packing.disks), 2), bool)
+    seen[disk[on], np.repeat(half, table.sizes)[on]] = True
+    both = seen.all(axis=1)
+    arcs = on[both[disk[on]]].tolist()
+    sides = table.sides
+    ends = [sides[j][2] for j in arcs] + [sides[j][3] for j in arcs]  # (start, end)
+    centres = np.asarray(packing.disks, dtype=np.float64).reshape(-1, 3)[both, :2]
+    return np.concatenate([np.array(ends, dtype=np.float64).reshape(-1, 2), centres])
+
+
+def _keys(xy):
+    """Each point's coordinates as one complex number (equal points, equal keys)."""
+    xy = np.ascontiguousarray(xy, dtype=np.float64) + 0.0  # -0.0 is 0.0
+    return xy.view(np.complex128).reshape(-1)
+
+
+def _solve_regions(packing, regions, seam, n_given):
+    """One half: its regions assembled and collapsed, the given and ``seam`` points protected.
+
+    Returns (points, triangles, kinds, seam mask of the points, extra disks, their
+    regions, the assembled mesh's numbers of points and triangles).
+    """
+    from .assemble import assembled_with_owners
+
+    with cycle_free():
+        pts, tris, kinds, extra, owners = assembled_with_owners(packing, regions=regions)
+    fixed = np.zeros(len(pts), bool)
+    fixed[:n_given] = True
+    mine = np.isin(_keys(pts), _keys(seam))
+    out_p, out_t, out_k, _, origin = col.collapse_rounds(pts, tris, kinds, fixed | mine)
+    seam_out = mine[np.maximum(origin, 0)] & (origin >= 0)
+    return out_p, out_t, out_k, seam_out, extra, owners, (len(pts), len(tris))
+
+
+def _join_regions(parts, n_given):
+    """One mesh of the two halves of :func:`assemble_and_collapse_in_halves`.
+
+    The first half's points, then the second's that it does not have (its
+    first ``n_given`` and the seam points equal to one of the first's are the
+    first's).  Returns (points, triangles, kinds, protected: the first
+    ``n_given``, the seam's points that are not, the number of points both have).
+    """
+    (pa, ta, ka, sa, *_), (pb, tb, kb, sb, *_) = parts
+    index = np.full(len(pb), -1, dtype=np.int64)
+    index[:n_given] = np.arange(n_given)
+    a_seam, b_seam = np.flatnonzero(sa), np.flatnonzero(sb)
+    keys = _keys(pa[a_seam])
+    order = np.argsort(keys)
+    wanted = _keys(pb[b_seam])
+    at = np.minimum(np.searchsorted(keys[order], wanted), max(len(keys) - 1, 0))
+    same = keys[order][at] == wanted if len(keys) else np.zeros(len(wanted), bool)
+    index[b_seam[same]] = a_seam[order[at[same]]]
+    new = index < 0
+    index[new] = len(pa) + np.arange(int(new.sum()))
+    pts = np.concatenate([pa, pb[new]])
+    fixed = np.zeros(len(pts), bool)
+    fixed[:n_given] = True
+    dirty = np.zeros(len(pts), bool)
+    dirty[a_seam] = True
+    dirty[index[b_seam]] = True
+    dirty &= ~fixed
+    tris = np.concatenate([ta, index[tb]])
+    return pts, tris, np.concatenate([ka, kb]), fixed, dirty, n_given + int(same.sum())
 
 
 def _seam_rounds(pts, tris, labels, fixed, dirty):
