@@ -29,6 +29,7 @@ from test_simplify import grid_mesh, plain_triangulation, random_star, renumbere
 
 import nonobtuse
 from nonobtuse.triangulation import simplify as simp
+from nonobtuse.triangulation.assemble import assemble
 
 # --------------------------------------------------------------------------
 # References
@@ -391,3 +392,44 @@ def test_simplify_is_its_passes_one_by_one_on_stage2_meshes(shape, monkeypatch):
     same_mesh(simp.simplify(*given), got)
     assert len(got[1]) < len(given[1])
     certify(region, got[0], got[1])
+
+
+def boundary_by_sets(tris, n):
+    """:func:`simp._on_boundary` by a set of directed edges (the definition)."""
+    edges = {(int(a), int(b)) for t in tris.tolist() for a, b in zip(t, t[1:] + t[:1], strict=True)}
+    out = np.zeros(n, bool)
+    for a, b in edges:
+        if (b, a) not in edges:
+            out[[a, b]] = True
+    return out
+
+
+@pytest.mark.parametrize(
+    "tris",
+    [
+        [[0, 1, 2], [0, 2, 3]],  # two triangles: every point on the boundary
+        [[0, 1, 2], [0, 1, 3], [2, 1, 4]],  # an edge twice the same way round
+        [[0, 0, 1], [0, 1, 2]],  # a repeated corner: an edge from 0 to itself
+        [[4, 4, 5], [3, 1, 2], [1, 3, 0], [2, 1, 0], [0, 3, 2]],  # and no other edge of 4's
+        [[3, 1, 2], [1, 3, 0], [2, 1, 0], [0, 3, 2]],  # a closed surface: none
+    ],
+)
+def test_boundary_points_on_odd_meshes(tris):
+    tris = np.array(tris, dtype=np.int64)
+    assert np.array_equal(simp._on_boundary(tris, 6), boundary_by_sets(tris, 6))
+
+
+def test_boundary_points_of_no_triangles_and_of_a_stage_2_mesh():
+    assert not simp._on_boundary(np.zeros((0, 3), np.int64), 4).any()
+    points, tris, _, _ = assemble(nonobtuse.pack(shapes.five_holes()))
+    got = simp._on_boundary(tris, len(points))
+    assert np.array_equal(got, boundary_by_sets(tris, len(points)))
+    # the mesh's boundary is P's: the outer ring and the five holes
+    assert got.sum() > 0 and not got.all()
+
+
+def test_triangles_with_a_corner_in_a_mask():
+    rng = np.random.default_rng(5)
+    tris = rng.integers(0, 50, (200, 3))
+    mask = rng.random(50) < 0.1
+    assert np.array_equal(simp.with_corner_in(mask, tris), mask[tris].any(axis=1))

@@ -192,9 +192,9 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
     if not dirty.all():
         # the moves with a dirty point: the stars of those and of their neighbours
         near = np.zeros(n, bool)
-        near[tri_array[dirty[tri_array].any(axis=1)].ravel()] = True
+        near[tri_array[simp.with_corner_in(dirty, tri_array)].ravel()] = True
         candidate &= near
-        rows = np.flatnonzero(candidate[tri_array].any(axis=1))
+        rows = np.flatnonzero(simp.with_corner_in(candidate, tri_array))
     sub = tri_array[rows]
     by_point, first = simp._corner_index(sub, n)
     counts = np.diff(first)
@@ -1034,17 +1034,19 @@ def _compacted(points, triangles, labels, alive, protected, m):
     triangles).
     """
     keep = np.flatnonzero(np.asarray(alive, dtype=bool))
-    kept = triangles[keep]
+    # (take: a fancy index of rows is several times slower)
+    kept = triangles.take(keep, axis=0)
     used = np.zeros(len(points), bool)
     used[kept.ravel()] = True
     used |= protected
     touched = np.zeros(len(points), bool)
     touched[kept[keep >= m].ravel()] = True
-    new_index = np.cumsum(used) - 1
+    new_index = np.cumsum(used, dtype=np.int64)
+    new_index -= 1
     return (
         points[used],
-        new_index[kept].astype(np.int64),
-        labels[keep],
+        new_index.take(kept),
+        labels.take(keep),
         used,
         touched[used],
     )

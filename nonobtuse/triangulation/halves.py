@@ -37,6 +37,7 @@ import numpy as np
 from .. import forked
 from ..collector import cycle_free
 from . import collapse as col
+from . import simplify as simp
 
 #: meshes with fewer triangles than this are collapsed whole: stage 2's mesh of a
 #: 10^4-vertex polygon has about 320 000, and small ones gain little (a second of
@@ -251,7 +252,7 @@ def _seam_rounds(pts, tris, labels, fixed, dirty):
     near = dirty.copy()
     band = np.zeros(len(tris), bool)
     for _ in range(SEAM_RINGS):
-        band = near[tris].any(axis=1)
+        band = simp.with_corner_in(near, tris)
         near[tris[band].ravel()] = True
     rest = ~band
     edge = _seam(tris, band.astype(np.int8), len(pts))

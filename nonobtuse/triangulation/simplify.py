@@ -1957,7 +1957,7 @@ def _fan_answers(xy, tri_array, visit):
     todo = np.zeros(n, bool)
     todo[visit] = True
     todo &= ~_in_degenerate(tri_array, n)
-    rows = np.flatnonzero(todo[tri_array].any(axis=1))
+    rows = np.flatnonzero(with_corner_in(todo, tri_array))
     sub = tri_array[rows]
     by_point, first = _corner_index(sub, n)
     counts = np.diff(first)
@@ -1987,18 +1987,43 @@ def _fan_answers(xy, tri_array, visit):
     return answers
 
 
+def with_corner_in(mask, triangles):
+    """(M,) whether a corner of each triangle is in the points' ``mask``.
+
+    Column by column: ``mask[triangles].any(axis=1)`` takes four times as long
+    (1.6 million triangles: 34 against 7 ms).
+    """
+    return mask[triangles[:, 0]] | mask[triangles[:, 1]] | mask[triangles[:, 2]]
+
+
 def _on_boundary(tri_array, n):
     """(n,) whether each point is an end of a boundary edge of the mesh.
 
     A boundary edge is a directed edge of a triangle that no triangle has the
-    other way round.
+    other way round.  One sort of the edges by their ends without direction,
+    the direction in the lowest bit: an edge has its reverse where its group
+    starts with one direction and ends with the other (an edge from a point
+    to itself is its own reverse).  (A sort and a search of the reverses
+    took three times as long on 4.8 million edges.)
     """
+    out = np.zeros(n, bool)
+    if not len(tri_array):
+        return out
     tails = tri_array.ravel()
     heads = tri_array[:, [1, 2, 0]].ravel()
-    edges = np.sort(tails * n + heads)
-    back = heads * n + tails
-    lone = edges[np.minimum(np.searchsorted(edges, back), len(edges) - 1)] != back
-    out = np.zeros(n, bool)
-    out[tails[lone]] = True
-    out[heads[lone]] = True
+    key = np.minimum(tails, heads) * n
+    key += np.maximum(tails, heads)
+    key <<= 1
+    key |= tails > heads
+    key.sort()
+    pair = key >> 1
+    start = np.ones(len(key), bool)
+    np.not_equal(pair[1:], pair[:-1], out=start[1:])
+    first = np.flatnonzero(start)
+    last = np.append(first[1:], len(key)) - 1
+    reversed_too = ((key[first] & 1) == 0) & ((key[last] & 1) == 1)
+    lone = pair[np.repeat(~reversed_too, last - first + 1)]
+    lone = lone[lone // n != lone % n]
+    out[lone // n] = True
+    out[lone % n] = True
     return out
