@@ -12,6 +12,7 @@ verifier.
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import importlib
 import math
 
@@ -23,6 +24,7 @@ from shapes import SHAPES
 import nonobtuse
 from nonobtuse.geometry.constructions import point_on_segment
 from nonobtuse.packing import corners as cn
+from nonobtuse.packing import subdivide as sd
 from nonobtuse.packing.arcpolygon import cw_angle
 
 common = importlib.import_module("common")  # benchmarks/common.py, on the path through shapes
@@ -157,6 +159,30 @@ def test_tiled_tree_is_one_strtree_on_a_compact_input():
     got = tree.query(pts, predicate="dwithin", distance=0.01)
     want = shapely.STRtree(pts).query(pts, predicate="dwithin", distance=0.01)
     assert np.array_equal(got, want)  # same order too
+
+
+@pytest.mark.parametrize("kw", [{"predicate": "dwithin", "distance": 0.01}, {}])
+def test_a_big_bulk_query_in_two_threads_is_one_query(kw, monkeypatch):
+    region = common.star_polygon(3000, 0)
+    pts = shapely.points(np.asarray(region.outer, float))
+    if "distance" in kw:
+        kw = {**kw, "distance": np.linspace(0.005, 0.02, len(pts))}
+    queries = pts if kw else shapely.buffer(pts, 0.01)
+    tree = shapely.STRtree(pts)
+    want = tree.query(queries, **kw)
+    monkeypatch.setattr(cn, "THREAD_MIN_QUERIES", 100)
+    monkeypatch.setattr(sd, "_cores", lambda: 2)
+    threads = []
+
+    class Counting(cf.ThreadPoolExecutor):
+        def submit(self, *a, **k):
+            threads.append(1)
+            return super().submit(*a, **k)
+
+    monkeypatch.setattr(cf, "ThreadPoolExecutor", Counting)
+    got = cn._bulk_query(tree, queries, kw.get("predicate"), kw.get("distance"))
+    assert threads == [1]
+    assert np.array_equal(np.stack(got), want) and want.shape[1] > len(queries)
 
 
 # -- the greedy passes, against their one-edge-at-a-time references ----------

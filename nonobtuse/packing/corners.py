@@ -834,6 +834,40 @@ def clockwise_sweeps(angle_start, angle_end, expected):
     return np.minimum(np.maximum(a, 0.0), TWO_PI)
 
 
+#: a bulk query of at least this many geometries runs in two threads when two cores
+#: are usable (GEOS's tree queries release the GIL): simple_polygon(10^5)'s corners
+#: ask some 60 queries of 10^5 to 6 10^5 geometries
+THREAD_MIN_QUERIES = 20_000
+
+
+def _bulk_query(tree, queries, predicate=None, distance=None):
+    """``tree.query(queries, predicate, distance)``, a big one in two threads.
+
+    The halves are consecutive runs of ``queries``; the tree gives a query's
+    pairs in the same order whatever the others, so the joined pairs are the
+    whole's, in its order.
+    """
+    from .subdivide import THREADS, _cores
+
+    def run(sel):
+        if predicate == "dwithin":
+            dist = distance if np.ndim(distance) == 0 else distance[sel]
+            return tree.query(queries[sel], predicate=predicate, distance=dist)
+        return tree.query(queries[sel], predicate=predicate)
+
+    n = len(queries)
+    if not THREADS or n < 2 * THREAD_MIN_QUERIES or _cores() < 2:
+        return run(slice(None))
+    from concurrent.futures import ThreadPoolExecutor
+
+    cut = n // 2
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        later = pool.submit(run, slice(cut, None))
+        qa, ga = run(slice(0, cut))
+        qb, gb = later.result()
+    return np.concatenate([qa, qb + cut]), np.concatenate([ga, gb])
+
+
 class TiledTree:
     """``shapely.STRtree`` over tiles: fast on long thin inputs, same pairs.
 
@@ -899,10 +933,7 @@ class TiledTree:
         """The (query index, tree index) pairs of ``STRtree.query`` on an array of queries."""
         if len(self.tiles) == 1:
             m, tree = self.tiles[0]
-            if predicate == "dwithin":
-                qi, gi = tree.query(queries, predicate=predicate, distance=distance)
-            else:
-                qi, gi = tree.query(queries, predicate=predicate)
+            qi, gi = _bulk_query(tree, queries, predicate, distance)
             return qi, m[gi]
         nq = len(queries)
         d = np.zeros(nq) if distance is None else np.broadcast_to(distance, (nq,)).astype(float)
@@ -930,10 +961,9 @@ class TiledTree:
         for sel, (m, tree) in groups:
             if not len(m):
                 continue
-            if predicate == "dwithin":
-                a, b = tree.query(queries[sel], predicate=predicate, distance=d[sel])
-            else:
-                a, b = tree.query(queries[sel], predicate=predicate)
+            a, b = _bulk_query(
+                tree, queries[sel], predicate, d[sel] if predicate == "dwithin" else None
+            )
             out_q.append(sel[a])
             out_g.append(m[b])
         return np.concatenate(out_q), np.concatenate(out_g)
