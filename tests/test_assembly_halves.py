@@ -90,12 +90,20 @@ def test_every_point_the_halves_share_is_a_seam_point(shape):
     assert shared - given_points <= {tuple(p) for p in seam.tolist()}
 
 
-def test_the_halves_are_cut_along_the_long_side_at_half_the_triangles():
+def test_the_halves_are_cut_along_the_long_side_at_half_the_triangles(monkeypatch):
     region = shapes.comb()  # wider than tall
     packing = nonobtuse.pack(region)
     table = halves._RegionTable(packing)
     estimate = halves._region_triangles(table)
     half = halves._region_halves(packing, table, estimate)
+    # a packing this small is not cut, unless the threshold says so
+    assert halves.cut_regions(packing) is None
+    monkeypatch.setattr(halves, "SPLIT_MIN", int(estimate.sum()))
+    got, seam = halves.cut_regions(packing)
+    assert np.array_equal(got, half)
+    assert np.array_equal(seam, halves._seam_points(packing, table, half))
+    monkeypatch.setattr(halves, "SPLIT_MIN", int(estimate.sum()) + 1)
+    assert halves.cut_regions(packing) is None
     x = np.array([r.sides[0].start[0] for r in packing.regions])
     assert x[half == 0].max() <= x[half == 1].min()
     assert abs(estimate[half == 0].sum() - estimate.sum() / 2) <= estimate.max()

@@ -1,5 +1,11 @@
 """Collapse of a big mesh in two halves, one per core, then along their seam.
 
+:func:`nonobtuse.triangulate` cuts a big packing's regions in two before
+stage 2 (:func:`assemble_and_collapse_in_halves`), so that each half is
+assembled and collapsed in its own process; :func:`collapse_in_halves` cuts
+a mesh already assembled.  Both join the halves and run the seam's rounds
+the same way (:func:`_seam_rounds`).
+
 :mod:`.collapse` costs about 30 microseconds per triangle of the mesh that
 stage 2 assembles (about 32 triangles per input vertex), in one thread: its
 work holds the GIL (two threads ran at 0.93-1.00 of one's wall time).  Its
