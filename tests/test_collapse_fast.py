@@ -181,3 +181,25 @@ def test_first_fit_asks_before_the_loop_in_python(monkeypatch):
     truth = np.array([bool(x) for x in answer])
     got = col._first_fit(a, b, first, tri_of, alive.copy(), known, lambda k: truth[k])
     assert got.tolist() == want
+
+
+def test_the_links_table_holds_the_candidates_rows_only():
+    _, pts, tris, _, protected = shapes.assembled(shapes.five_holes())
+    n = len(pts)
+    by_point, first = simp._corner_index(tris, n)
+    boundary = simp._on_boundary(tris, n)
+    some = ~protected & ~boundary & (np.arange(n) % 3 == 0)
+    deg, link = col._links(tris, by_point, first, some)
+    assert len(link.table) == int((some & (np.diff(first) <= simp.MAX_STAR)).sum()) + 1
+    # a point's row is its link; the others' rows are all -1
+    assert (link.of(np.flatnonzero(~some)) == -1).all()
+    every, _ = col._links(tris, by_point, first, ~protected & ~boundary)
+    faces = {frozenset(t) for t in tris.tolist()}
+    assert (deg > 0).sum() > 50
+    for v in np.flatnonzero(deg > 0).tolist():
+        d, row = deg[v], link.of(np.array([v]))[0].tolist()
+        assert all(x == -1 for x in row[d:]) and every[v] == d
+        # the link is the ring of v's neighbours, each next to the one before
+        ring = row[:d]
+        assert set(ring) == set(tris[(tris == v).any(axis=1)].ravel().tolist()) - {v}
+        assert all(frozenset((v, ring[i], ring[(i + 1) % d])) in faces for i in range(d))

@@ -211,7 +211,7 @@ def mesh_polygons():
     for _, _, corners in col._pair_polygons(deg, link, np.ones(n, bool)):
         out.setdefault(corners.shape[1], []).append(corners)
     for d in range(3, simp.MAX_STAR + 1):
-        out.setdefault(d, []).append(link[deg == d, :d])
+        out.setdefault(d, []).append(link.of(np.flatnonzero(deg == d))[:, :d])
     return pts, {d: np.concatenate(c) for d, c in out.items() if sum(map(len, c))}
 
 
@@ -318,7 +318,7 @@ def test_pairs_as_plain():
     at = np.full(n, -1, dtype=np.intp)
     at[cands] = np.arange(len(cands))
     degrees = np.append(deg[cands], 0)
-    links = link[cands]
+    links = link.of(cands)
     for seed in range(3):
         dirty = np.random.default_rng(seed).random(n) < 0.5
         a, t = np.nonzero(links >= 0)

@@ -201,15 +201,19 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
     flagged = simp._in_degenerate(sub, n)
     deg, link = _links(sub, by_point, first, candidate & ~flagged & ~boundary)
     fans = []
+    # (the points of each size picked from one index of them: a mask of all n points
+    # per size costs more than the round's work once few points are dirty)
+    on_edge = np.flatnonzero(candidate & ~flagged & boundary)
     for d in range(2, simp.MAX_STAR):
-        points = np.flatnonzero(candidate & ~flagged & boundary & (counts == d))
+        points = on_edge[counts[on_edge] == d]
         if len(points):
             fans.append(_fans(xy, sub, by_point, first, points, d))
     # the polygons of the removals: (u, v or -1, corners (P, d), triangles saved)
     polygons = []
+    inside = np.flatnonzero((deg > 0) & dirty)
     for d in range(3, simp.MAX_STAR + 1):
-        vs = np.flatnonzero((deg == d) & dirty)
-        polygons.append((vs, np.full(len(vs), -1), link[vs, :d], 2))
+        vs = inside[deg[inside] == d]
+        polygons.append((vs, np.full(len(vs), -1), link.of(vs)[:, :d], 2))
     for points, path in fans:
         sel = dirty[points]
         polygons.append((points[sel], np.full(sel.sum(), -1), path[sel], 1))
@@ -447,23 +451,41 @@ def _padded(groups, dead):
 def _links(tri_array, by_point, first, candidate):
     """The links of the ``candidate`` points inside, as :func:`~.simplify._pair_polygons` has them.
 
-    Returns deg (n,), 0 where the link is no cycle, and link (n, MAX_STAR)
-    counter-clockwise, padded with -1.
+    Returns deg (n,), 0 where the link is no cycle, and the links
+    (:class:`_Links`: a point's row counter-clockwise, padded with -1).
     """
-    n = len(first) - 1
     counts = np.diff(first)
-    candidate = candidate & (counts >= 3) & (counts <= simp.MAX_STAR)
-    deg = np.zeros(n, dtype=np.intp)
-    link = np.full((n, simp.MAX_STAR), -1, dtype=np.intp)
+    # (the points of each size picked from one index of the candidates: masks of
+    # all n points per size, and a table of n rows, cost more than the round's work
+    # once few points are dirty)
+    vs_all = np.flatnonzero(candidate & (counts >= 3) & (counts <= simp.MAX_STAR))
+    deg = np.zeros(len(counts), dtype=np.intp)
+    links = _Links(vs_all, len(counts))
     tri_of, corner_of = by_point // 3, by_point % 3
+    sizes = counts[vs_all]
     for d in range(3, simp.MAX_STAR + 1):
-        vs = np.flatnonzero(candidate & (counts == d))
-        if len(vs):
+        at = np.flatnonzero(sizes == d)
+        if len(at):
+            vs = vs_all[at]
             slots = first[vs][:, None] + np.arange(d)[None, :]
             good, _, order = simp._link_cycles(tri_array, tri_of[slots], corner_of[slots])
-            link[vs[good], :d] = order[good]
+            links.table[at[good], :d] = order[good]
             deg[vs[good]] = d
-    return deg, link
+    return deg, links
+
+
+class _Links:
+    """The links of some points: ``table`` has a row per point of ``points`` (in their
+    order) and a last row of -1 for every other point; ``row`` (n,) says which."""
+
+    def __init__(self, points, n):
+        self.table = np.full((len(points) + 1, simp.MAX_STAR), -1, dtype=np.intp)
+        self.row = np.full(n, len(points), dtype=np.intp)
+        self.row[points] = np.arange(len(points))
+
+    def of(self, points):
+        """(P, MAX_STAR) the links of ``points``."""
+        return self.table.take(self.row.take(points), axis=0)
 
 
 def _pair_polygons(deg, link, dirty):
@@ -476,7 +498,7 @@ def _pair_polygons(deg, link, dirty):
     at = np.full(len(deg), -1, dtype=np.intp)
     at[cands] = np.arange(len(cands))
     degrees = np.append(deg[cands], 0)  # [-1]: not a candidate
-    links = link.take(cands, axis=0)
+    links = link.of(cands)
     groups = []
     for start in range(0, len(cands), simp._BLOCK):
         a, t = np.nonzero(links[start : start + simp._BLOCK] >= 0)
@@ -518,23 +540,24 @@ def _boundary_pairs(deg, link, fans, dirty):
     size of (b, v, corners, 3, 1): the gains of a removal and of a collapse.
     """
     by_size: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
-    link = np.ascontiguousarray(link)
-    flat, width = link.reshape(-1), link.shape[1]  # (read with np.take)
+    table = link.table
+    flat, width = table.reshape(-1), table.shape[1]  # (read with np.take)
     for points, path in fans:
         d = path.shape[1] - 1
         for j in range(1, d):
             v = path[:, j]
             dv = deg[v]
+            rv = link.row.take(v)
             ok = (dv > 0) & (dirty[points] | dirty[v])
-            i = (link.take(v, axis=0) == points[:, None]).argmax(axis=1)  # b's place in v's link
+            i = (table.take(rv, axis=0) == points[:, None]).argmax(axis=1)  # b's place in v's link
             safe = np.maximum(dv, 1)
-            ok &= flat.take(v * width + (i + 1) % safe) == path[:, j - 1]
-            ok &= flat.take(v * width + (i - 1) % safe) == path[:, j + 1]
+            ok &= flat.take(rv * width + (i + 1) % safe) == path[:, j - 1]
+            ok &= flat.take(rv * width + (i - 1) % safe) == path[:, j + 1]
             for e in np.unique(dv[ok]).tolist():
                 if d + e - 3 > simp.MAX_PAIR:
                     continue
                 sel = np.flatnonzero(ok & (dv == e))
-                inner = link[v[sel, None], (i[sel, None] + 2 + np.arange(e - 3)[None, :]) % e]
+                inner = table[rv[sel, None], (i[sel, None] + 2 + np.arange(e - 3)[None, :]) % e]
                 corners = np.concatenate([path[sel, :j], inner, path[sel, j + 1 :]], axis=1)
                 # a corner twice: b and v have a third common neighbour, no disk
                 srt = np.sort(corners, axis=1)
