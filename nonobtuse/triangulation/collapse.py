@@ -1069,23 +1069,31 @@ def _compacted(points, triangles, labels, alive, protected, m, points_too=True):
     touched[triangles[m:][alive[m:]].ravel()] = True
     if not points_too:
         return points, kept, labels.take(keep), np.ones(len(points), bool), touched
-    used, renumbered = _used(kept, protected)
-    return points[used], renumbered, labels.take(keep), used, touched[used]
+    used = np.zeros(len(points), bool)
+    used[kept.ravel()] = True
+    used |= protected
+    new_index = np.cumsum(used, dtype=np.int64)
+    new_index -= 1
+    return (
+        points[used],
+        new_index.take(kept),
+        labels.take(keep),
+        used,
+        touched[used],
+    )
 
 
 def _without_unused(points, triangles, protected, *per_point):
     """The points that a triangle uses or that are ``protected``, in their order:
     (points, triangles renumbered, protected, each of ``per_point`` of them)."""
-    used, renumbered = _used(triangles, protected)
-    return (points[used], renumbered, protected[used], *(a[used] for a in per_point))
-
-
-def _used(triangles, protected):
-    """The points that ``triangles`` use or that are ``protected`` (a mask), and the
-    triangles in their numbering (the kept points in their order)."""
-    used = np.zeros(len(protected), bool)
+    used = np.zeros(len(points), bool)
     used[triangles.ravel()] = True
     used |= protected
     new_index = np.cumsum(used, dtype=np.int64)
     new_index -= 1
-    return used, new_index.take(triangles)
+    return (
+        points[used],
+        new_index.take(triangles),
+        protected[used],
+        *(a[used] for a in per_point),
+    )
