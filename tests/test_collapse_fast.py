@@ -147,37 +147,6 @@ def test_a_round_with_the_carried_boundary_is_the_plain_round(five_holes):
         assert cert.valid, cert.summary()
 
 
-def test_rounds_that_keep_the_unused_points_are_the_compacted_rounds(five_holes):
-    # collapse_rounds leaves the points no triangle uses until its end: every round
-    # takes the moves of the rounds that drop them at once (the same order of points)
-    reg, pts, tris, kinds, protected = five_holes
-    lazy = (pts, tris, kinds, protected, np.ones(len(pts), bool))
-    plain = lazy
-    edge = simp._on_boundary(tris, len(pts))
-    lazy_edge = edge
-    for _ in range(4):
-        p = col._collapse_round(*plain, edge)
-        q = col._collapse_round(*lazy, lazy_edge, points_too=False)
-        assert q[3].all()  # every point kept
-        assert p[5] == q[5] > 0
-        grow_p, grow_q = len(p[3]) - len(plain[3]), len(q[3]) - len(lazy[3])
-        assert grow_p == grow_q  # the same new points
-        fixed_p = np.concatenate([plain[3], np.zeros(grow_p, bool)])[p[3]]
-        fixed_q = np.concatenate([lazy[3], np.zeros(grow_q, bool)])
-        edge = np.concatenate([edge, np.zeros(grow_p, bool)])[p[3]]
-        lazy_edge = np.concatenate([lazy_edge, np.zeros(grow_q, bool)])
-        # renumbered without its unused points, the lazy round's mesh is the round's
-        xy, t, f, touched = col._without_unused(q[0], q[1], fixed_q, q[4])
-        assert np.array_equal(xy, p[0]) and np.array_equal(t, p[1])
-        assert np.array_equal(f, fixed_p) and np.array_equal(touched, p[4])
-        assert list(q[2]) == list(p[2])
-        plain = (p[0], p[1], p[2], fixed_p, p[4])
-        lazy = (q[0], q[1], q[2], fixed_q, q[4])
-    assert len(lazy[0]) > len(plain[0])  # points no triangle uses were kept
-    cert = nonobtuse.verify(reg, plain[0], plain[1])
-    assert cert.valid, cert.summary()
-
-
 def test_the_padding_keeps_the_widest_polygon(five_holes):
     # leaving out pairs must not narrow the table: the seeds' sums depend on its width
     groups = [

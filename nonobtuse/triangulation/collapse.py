@@ -158,11 +158,8 @@ def collapse_rounds(pts, tris, labels, fixed, dirty=None):
     for _ in range(ROUNDS):
         if not dirty.any():
             break
-        # the points no triangle uses any more stay until the end: renumbering every
-        # round cost more than the late rounds' work (its decisions depend only on
-        # the points' order, which is the same)
         pts, tris, labels, keep, dirty, moved = _collapse_round(
-            pts, tris, labels, fixed, dirty, edge, points_too=False
+            pts, tris, labels, fixed, dirty, edge
         )
         grow = np.zeros(len(keep) - len(fixed), bool)
         fixed = np.concatenate([fixed, grow])[keep]
@@ -170,11 +167,10 @@ def collapse_rounds(pts, tris, labels, fixed, dirty=None):
         origin = np.concatenate([origin, np.full(len(grow), -1)])[keep]
         if not moved:
             break
-    pts, tris, fixed, origin = _without_unused(pts, tris, fixed, origin)
     return pts, tris, labels, fixed, origin
 
 
-def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None, points_too=True):
+def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None):
     """One round: every move of a point or pair with a ``dirty`` point, the best first.
 
     The moves and the triangles they save (see the module docstring): removals
@@ -186,8 +182,7 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None, p
     kinds, kept-points mask, touched mask of the kept points: the corners of
     the new triangles, the number of new triangles: 0 when nothing moved);
     the new points come last.  ``boundary`` marks the points on P's boundary
-    (found from the mesh when None).  Without ``points_too`` every point is
-    kept, those that no triangle uses any more too (:func:`_compacted`).
+    (found from the mesh when None).
     """
     xy, tri_array, n = points, triangles, len(points)
     if boundary is None:
@@ -317,7 +312,7 @@ def _collapse_round(points, triangles, kinds, protected, dirty, boundary=None, p
     tri_array = np.concatenate([tri_array, added_tris])
     labels = np.concatenate([kinds, np.full(k, simp.SIMPLIFIED, dtype=object)])
     alive = np.concatenate([alive, np.ones(k, dtype=bool)])
-    return (*_compacted(xy, tri_array, labels, alive, fixed, m, points_too), k)
+    return (*_compacted(xy, tri_array, labels, alive, fixed, m), k)
 
 
 #: fewer open moves than this are decided one by one, in Python (numpy's fixed costs)
@@ -1051,7 +1046,7 @@ def _fan_ok(xe, ye, count, wx, wy):
     return ok & ~_slivers(xe, ye, count, wx, wy)
 
 
-def _compacted(points, triangles, labels, alive, protected, m, points_too=True):
+def _compacted(points, triangles, labels, alive, protected, m):
     """The mesh of the ``alive`` triangles, without the points that no triangle uses.
 
     ``triangles`` (M', 3) the mesh's m triangles followed by the new ones,
@@ -1059,19 +1054,16 @@ def _compacted(points, triangles, labels, alive, protected, m, points_too=True):
     triangles, kinds, kept-points mask, touched): the kept points keep their
     order, the triangles too (so the new ones come last), and ``touched``
     marks the kept points whose star has changed (the corners of new
-    triangles).  Without ``points_too`` every point is kept (those that no
-    triangle uses any more are left to :func:`_without_unused`).
+    triangles).
     """
     keep = np.flatnonzero(np.asarray(alive, dtype=bool))
     # (take: a fancy index of rows is several times slower)
     kept = triangles.take(keep, axis=0)
-    touched = np.zeros(len(points), bool)
-    touched[triangles[m:][alive[m:]].ravel()] = True
-    if not points_too:
-        return points, kept, labels.take(keep), np.ones(len(points), bool), touched
     used = np.zeros(len(points), bool)
     used[kept.ravel()] = True
     used |= protected
+    touched = np.zeros(len(points), bool)
+    touched[kept[keep >= m].ravel()] = True
     new_index = np.cumsum(used, dtype=np.int64)
     new_index -= 1
     return (
@@ -1080,20 +1072,4 @@ def _compacted(points, triangles, labels, alive, protected, m, points_too=True):
         labels.take(keep),
         used,
         touched[used],
-    )
-
-
-def _without_unused(points, triangles, protected, *per_point):
-    """The points that a triangle uses or that are ``protected``, in their order:
-    (points, triangles renumbered, protected, each of ``per_point`` of them)."""
-    used = np.zeros(len(points), bool)
-    used[triangles.ravel()] = True
-    used |= protected
-    new_index = np.cumsum(used, dtype=np.int64)
-    new_index -= 1
-    return (
-        points[used],
-        new_index.take(triangles),
-        protected[used],
-        *(a[used] for a in per_point),
     )
