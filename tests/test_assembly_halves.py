@@ -213,3 +213,10 @@ def test_halves_on_random_regions(region):
     after = (mesh.points, mesh.triangles, mesh.kinds)
     check_mesh(region, before, after, given_mask(region, len(before[0])))
     assert mesh.n_triangles <= len(before[1])
+    # the points both halves' assembled meshes have are given or seam points
+    packing = mesh.packing
+    table = halves._RegionTable(packing)
+    half = halves._region_halves(packing, table, halves._region_triangles(table))
+    seam = {tuple(p) for p in halves._seam_points(packing, table, half).tolist()}
+    given_points = {tuple(p) for p in before[0][: region.n_vertices + len(region.points)].tolist()}
+    assert shared_points(packing, half) - given_points <= seam
