@@ -45,8 +45,9 @@ from ..collector import cycle_free
 from . import collapse as col
 from . import simplify as simp
 
-#: meshes with fewer triangles than this are collapsed whole: stage 2's mesh of a
-#: 10^4-vertex polygon has about 320 000, and small ones gain little (a second of
+#: meshes with fewer triangles than this (packings whose mesh will have fewer, by
+#: :func:`cut_regions`' estimate) are assembled and collapsed whole: stage 2's mesh of
+#: a 10^4-vertex polygon has about 320 000, and small ones gain little (a second of
 #: collapse) and lose more to the seam
 SPLIT_MIN = 200_000
 #: the seam's rounds run on the triangles this many rings around its points (simple
