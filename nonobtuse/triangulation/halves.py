@@ -85,6 +85,12 @@ def cut_regions(packing):
     triangles = _region_triangles(table)
     if triangles.sum() < max(SPLIT_MIN, 4):
         return None
+    return _cut(packing, table, triangles)
+
+
+def _cut(packing, table, triangles):
+    """(half of each region, seam points) of ``packing``: its regions' ``table`` and
+    their estimated ``triangles``."""
     half = _region_halves(packing, table, triangles)
     return half, _seam_points(packing, table, half)
 
@@ -116,8 +122,7 @@ def assemble_and_collapse_in_halves(packing, n_given, cut=None):
     """
     if cut is None:
         table = _RegionTable(packing)
-        half = _region_halves(packing, table, _region_triangles(table))
-        cut = half, _seam_points(packing, table, half)
+        cut = _cut(packing, table, _region_triangles(table))
     half, seam = cut
     parts = forked.beside(
         lambda: _solve_regions(packing, np.flatnonzero(half == 0), seam, n_given),
